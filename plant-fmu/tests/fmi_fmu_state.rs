@@ -184,11 +184,12 @@ fn damaged_serialized_states_are_rejected_with_a_reason() {
 }
 
 /// Regression of the `fmu_state` fuzz target (input `07 27 ff 06 09 f7 ff 07 07`, a timeout):
-/// the state after 50 steps of 1 ms at zero torque, with the bytes at offsets 0xff27 and
-/// 0xf709 (modulo the length before the checksum) set to 0x06 and 0xff and the checksum
-/// recomputed, is valid, but a 0.1 ms step from it forces internal steps so small that
-/// `fmi2DoStep` did not return for minutes. The plant now gives up after a bounded number
-/// of internal steps with fmi2Error, and the instance still works after a reset.
+/// that input edited two bytes of a valid state (after 50 steps of 1 ms at zero torque) so
+/// that `solver.max_step` became 2.9e-276 s, checksum recomputed. The state is valid, but a
+/// 0.1 ms step from it forced internal steps so small that `fmi2DoStep` did not return for
+/// minutes. The same edit is made here directly (the fuzz input's byte offsets move with the
+/// state's layout). The plant now gives up after a bounded number of internal steps with
+/// fmi2Error, and the instance still works after a reset.
 #[test]
 fn a_restored_state_that_forces_endless_internal_steps_fails_the_step() {
     let source = Inst::new("fuzz reference");
@@ -198,10 +199,17 @@ fn a_restored_state_that_forces_endless_internal_steps_fails_the_step() {
     }
     let (_, state) = source.get_state();
     let (_, mut bytes) = source.serialize(state);
-    let n = bytes.len() - 16;
-    for (offset, value) in [(0xff27, 0x06), (0xf709, 0xff)] {
-        bytes[offset % n] = value;
-    }
+    // The parameter record: value reference u32, tag 1 (Real), value f64.
+    let (vr, _) = plant_fmu::fmi::variables::by_name("solver.max_step").unwrap();
+    let mut record = vr.to_le_bytes().to_vec();
+    record.push(1);
+    record.extend(PlantConfig::default().solver.max_step.to_le_bytes());
+    let at = bytes
+        .windows(record.len())
+        .position(|w| w == record)
+        .expect("solver.max_step in the serialized state")
+        + 5;
+    bytes[at..at + 8].copy_from_slice(&2.9e-276_f64.to_le_bytes());
     reseal(&mut bytes);
 
     let inst = Inst::new("fuzz timeout");

@@ -3,7 +3,8 @@
 //! differences of the Lagrangian, and a fine classical Runge-Kutta reference solution.
 
 use plant_fmu::physics::{
-    ArmParams, FrictionModel, JointFriction, Plant, PlantConfig, SolverSettings, Stiction,
+    ArmParams, FrictionModel, JointFriction, Plant, PlantConfig, SolverMethod, SolverSettings,
+    Stiction,
 };
 
 const M1: f64 = 6.0;
@@ -324,8 +325,14 @@ fn rk4_reference(q0: [f64; 2], dq0: [f64; 2], t_end: f64, n: usize) -> [f64; 4] 
     y
 }
 
-#[test]
-fn integrator_error_shrinks_at_eighth_order() {
+/// Fixed-step convergence of `method` over `ns` steps of 1 s (designed order `order`, observed
+/// slope within `slopes`) and, adaptively, an error that follows the tolerance.
+fn check_integrator_order(
+    method: SolverMethod,
+    order: u32,
+    ns: [usize; 4],
+    slopes: std::ops::RangeInclusive<f64>,
+) {
     let (q0, dq0) = ([-0.3, 0.8], [0.0, 0.0]);
     let t_end = 1.0;
     let reference = rk4_reference(q0, dq0, t_end, 5000);
@@ -338,6 +345,7 @@ fn integrator_error_shrinks_at_eighth_order() {
                 rtol: 1e6,
                 atol: 1e6,
                 max_step: h,
+                method,
             },
             ..frictionless(q0, dq0)
         };
@@ -352,7 +360,6 @@ fn integrator_error_shrinks_at_eighth_order() {
             .abs()
             .max((s.q[1] - reference[1]).abs())
     };
-    let ns = [10, 20, 40, 80];
     let errors: Vec<f64> = ns.iter().map(|&n| error_with(n)).collect();
     // Least-squares slope of log(error) against log(h).
     let xs: Vec<f64> = ns.iter().map(|&n| (t_end / n as f64).ln()).collect();
@@ -365,8 +372,8 @@ fn integrator_error_shrinks_at_eighth_order() {
         .sum::<f64>()
         / xs.iter().map(|x| (x - mx) * (x - mx)).sum::<f64>();
     assert!(
-        (7.5..=9.5).contains(&slope),
-        "observed order {slope:.2} (errors {errors:?}), designed order 8"
+        slopes.contains(&slope),
+        "{method:?}: observed order {slope:.2} (errors {errors:?}), designed order {order}"
     );
     // Adaptive mode: the error follows the tolerance.
     for tol in [1e-7, 1e-10] {
@@ -375,6 +382,7 @@ fn integrator_error_shrinks_at_eighth_order() {
                 rtol: tol,
                 atol: tol,
                 max_step: 1.0,
+                method,
             },
             ..frictionless(q0, dq0)
         };
@@ -384,6 +392,19 @@ fn integrator_error_shrinks_at_eighth_order() {
         let err = (s.q[0] - reference[0])
             .abs()
             .max((s.q[1] - reference[1]).abs());
-        assert!(err < 100.0 * tol, "tolerance {tol:e} gave error {err:e}");
+        assert!(
+            err < 100.0 * tol,
+            "{method:?}: tolerance {tol:e} gave error {err:e}"
+        );
     }
+}
+
+#[test]
+fn dop853_error_shrinks_at_eighth_order() {
+    check_integrator_order(SolverMethod::Dop853, 8, [10, 20, 40, 80], 7.5..=9.5);
+}
+
+#[test]
+fn dopri5_error_shrinks_at_fifth_order() {
+    check_integrator_order(SolverMethod::Dopri5, 5, [40, 80, 160, 320], 4.6..=5.6);
 }

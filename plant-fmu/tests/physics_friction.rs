@@ -279,7 +279,7 @@ fn lugre_integrates_stably_and_accurately_at_one_millisecond() {
         solver: SolverSettings {
             rtol: 1e-12,
             atol: 1e-14,
-            max_step: 0.1,
+            ..SolverSettings::default()
         },
         ..cfg
     };

@@ -137,7 +137,12 @@ size may vary from step to step. Within a communication step the input torques a
 constant (no input interpolation) and the plant is integrated with an adaptive internal
 integrator controlled by <code>solver.rtol</code>, <code>solver.atol</code> and
 <code>solver.max_step</code>; a tolerance passed to <code>fmi2SetupExperiment</code> sets
-<code>solver.rtol</code>. <code>fmi2DoStep</code> requires <code>currentCommunicationPoint</code>
+<code>solver.rtol</code>. For the static friction models <code>solver.method</code> picks the
+Runge-Kutta pair: <code>dopri5</code> (default; six evaluations per step, one step per
+communication step of 1 ms at the default tolerance) or <code>dop853</code> (eleven per step,
+longer steps: fewer evaluations for long communication steps at tight tolerances); both
+control the local error to the same tolerances. LuGre friction always uses a Rosenbrock
+method. <code>fmi2DoStep</code> requires <code>currentCommunicationPoint</code>
 to equal the instance time within {tolerance} · max(1, |t|) and a positive step size. The FMU
 state can be saved, restored and serialized; restoring a state and stepping again reproduces
 the outputs bit for bit.</p>

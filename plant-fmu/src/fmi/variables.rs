@@ -7,7 +7,7 @@
 //! look variables up in it. Parameter start values are read from [`PlantConfig::default`]
 //! through the accessors, so the physics defaults are the only place the numbers live.
 
-use crate::physics::{FrictionModel, Outputs, PlantConfig, Stiction};
+use crate::physics::{FrictionModel, Outputs, PlantConfig, SolverMethod, Stiction};
 use fmi_export::variables;
 pub use fmi_export::variables::{BaseType, EnumItem, EnumType, InitialDependency, UnitSpec, Value};
 
@@ -91,6 +91,40 @@ pub static STICTION_TYPE: EnumType = EnumType {
         },
     ],
 };
+
+/// The Runge-Kutta pair selector (`solver.method`).
+pub static SOLVER_METHOD_TYPE: EnumType = EnumType {
+    name: "SolverMethod",
+    description: "Runge-Kutta pair integrating the static friction models",
+    items: &[
+        EnumItem {
+            name: "dopri5",
+            value: 1,
+            description: "Dormand-Prince 5(4): the cheaper one for short communication steps",
+        },
+        EnumItem {
+            name: "dop853",
+            value: 2,
+            description: "Dormand-Prince 8(5,3): the cheaper one for long steps at tight tolerance",
+        },
+    ],
+};
+
+fn method_code(method: SolverMethod) -> i32 {
+    match method {
+        SolverMethod::Dopri5 => 1,
+        SolverMethod::Dop853 => 2,
+    }
+}
+
+fn set_method(config: &mut PlantConfig, code: i32) -> bool {
+    config.solver.method = match code {
+        1 => SolverMethod::Dopri5,
+        2 => SolverMethod::Dop853,
+        _ => return false,
+    };
+    true
+}
 
 /// A variable of the table.
 pub type VariableSpec = fmi_export::variables::VariableSpec<PlantConfig, Outputs>;
@@ -192,7 +226,7 @@ macro_rules! variable_table {
 }
 
 /// Number of variables in [`VARIABLES`].
-pub const VARIABLE_COUNT: usize = 52;
+pub const VARIABLE_COUNT: usize = 53;
 
 /// The variable table; the value reference of `VARIABLES[i]` is `i`.
 pub static VARIABLES: [VariableSpec; VARIABLE_COUNT] = variable_table!(
@@ -323,6 +357,16 @@ pub static VARIABLES: [VariableSpec; VARIABLE_COUNT] = variable_table!(
         real_param!("solver.rtol", None, "Relative tolerance of the internal adaptive integrator", solver.rtol),
         real_param!("solver.atol", None, "Absolute tolerance of the internal adaptive integrator", solver.atol),
         real_param!("solver.max_step", Some(&S), "Largest internal integrator step", solver.max_step),
+        VariableSpec {
+            name: "solver.method",
+            description: "Runge-Kutta pair of the static friction models (LuGre: Rosenbrock)",
+            unit: None,
+            access: Access::Enumeration {
+                ty: &SOLVER_METHOD_TYPE,
+                get: |c: &PlantConfig| method_code(c.solver.method),
+                set: set_method,
+            },
+        },
     ]
 );
 

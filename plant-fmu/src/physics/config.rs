@@ -54,6 +54,21 @@ pub enum Stiction {
     Map,
 }
 
+/// The explicit Runge-Kutta pair that integrates the static friction models (LuGre always uses
+/// the Rosenbrock method). Both control the local error to the same tolerances, so the choice
+/// changes the cost, not the accuracy asked for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SolverMethod {
+    /// Dormand and Prince's 5(4) pair: six evaluations per step. The cheaper one while the
+    /// communication interval, not the tolerance, bounds the step: at the default tolerance
+    /// its natural step on the paper's motion is longer than 1 ms, so a 1 ms interval costs
+    /// one step.
+    Dopri5,
+    /// Dormand and Prince's 8(5,3) pair: eleven evaluations per step, longer steps. The cheaper
+    /// one for long communication intervals at tight tolerances.
+    Dop853,
+}
+
 /// Friction parameters of one joint. Which fields are used depends on [`FrictionModel`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct JointFriction {
@@ -98,6 +113,8 @@ pub struct SolverSettings {
     pub atol: f64,
     /// Largest internal step \[s\].
     pub max_step: f64,
+    /// The Runge-Kutta pair of the static friction models.
+    pub method: SolverMethod,
 }
 
 /// Everything that defines a plant instance before it runs.
@@ -169,14 +186,14 @@ impl Default for JointFriction {
 }
 
 impl Default for SolverSettings {
-    /// rtol = 1e-10, atol = 1e-12, max_step = 0.1 s: about 1e-10 accuracy in q for the
-    /// paper's motions, at no extra cost for 1 ms communication steps (the natural step of the
-    /// 8th-order method at this tolerance is still longer than 1 ms).
+    /// rtol = 1e-10, atol = 1e-12, max_step = 0.1 s, DOPRI5: about 1e-10 accuracy in q for
+    /// the paper's motions, at one internal step per 1 ms communication step.
     fn default() -> Self {
         Self {
             rtol: 1.0e-10,
             atol: 1.0e-12,
             max_step: 0.1,
+            method: SolverMethod::Dopri5,
         }
     }
 }

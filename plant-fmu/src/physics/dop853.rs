@@ -2,25 +2,15 @@
 //! order error estimate and a 7th-order dense output), following the description in Hairer,
 //! Nørsett and Wanner, *Solving Ordinary Differential Equations I*, 2nd ed., Section II.10.
 //!
-//! Only the single step, its error norm, the dense output and the step-size heuristics live here;
-//! the driver that chains steps, locates events and switches stick/slip modes is
-//! [`super::integrator`]. The stepper is our own rather than a crate's because the driver has to
+//! Only the single step, its error norm and the dense output live here (behind
+//! [`super::rk::PairStep`]); the driver that chains steps, locates events and switches
+//! stick/slip modes is [`super::integrator`]. The stepper is our own rather than a crate's because the driver has to
 //! stop a step at a located zero crossing, change the right-hand side there (stick/slip switch)
 //! and restart, and has to keep the step-size proposal in the plant state so that a restored
 //! state reproduces the run bit for bit; the ODE crates drive their own loop and keep that state
 //! private. The tableau is the published one (the same numbers as in Hairer's `dop853.f`).
 
-/// Relative and absolute tolerance of the local error.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct Tolerance {
-    /// Relative tolerance.
-    pub rtol: f64,
-    /// Absolute tolerance.
-    pub atol: f64,
-}
-
-/// Number of right-hand-side evaluations of one step after its first stage (stages 2 to 12).
-pub(crate) const STAGE_EVALS: u64 = 11;
+use super::rk::{combine, step_factor, DenseOutput, PairStep, Tolerance};
 
 /// One step of the method: the stages, the new state and the error estimate.
 pub(crate) struct Step<const N: usize> {
@@ -29,9 +19,9 @@ pub(crate) struct Step<const N: usize> {
     /// Stage derivatives k1..k12, then f(y1) and the three dense-output stages.
     k: [[f64; N]; 16],
     /// State at the end of the step.
-    pub y1: [f64; N],
-    /// Scaled error norm; the step is acceptable when it is at most 1.
-    pub err: f64,
+    y1: [f64; N],
+    /// Scaled error norm.
+    err: f64,
 }
 
 /// The 7th-order continuous extension of an accepted step.
@@ -40,70 +30,69 @@ pub(crate) struct Dense<const N: usize> {
     r: [[f64; N]; 7],
 }
 
-/// y0 + h Σ_j a_j k_j over the first `a.len()` stages.
-fn combine<const N: usize>(y0: &[f64; N], h: f64, a: &[f64], k: &[[f64; N]]) -> [f64; N] {
-    let mut y = *y0;
-    for (n, yn) in y.iter_mut().enumerate() {
-        let mut s = 0.0;
-        for (aj, kj) in a.iter().zip(k) {
-            s += aj * kj[n];
-        }
-        *yn += h * s;
-    }
-    y
-}
+impl<const N: usize> PairStep<N> for Step<N> {
+    const ORDER: i32 = 8;
+    /// Stages 2 to 12.
+    const STEP_EVALS: u64 = 11;
+    const DENSE_EVALS: u64 = 3;
+    type Dense = Dense<N>;
 
-/// Takes one step of size `h` from `y0`, whose derivative `k1 = f(y0)` is given.
-pub(crate) fn step<const N: usize>(
-    f: &mut impl FnMut(&[f64; N]) -> [f64; N],
-    y0: &[f64; N],
-    k1: &[f64; N],
-    h: f64,
-    tol: Tolerance,
-) -> Step<N> {
-    let mut k = [[0.0; N]; 16];
-    k[0] = *k1;
-    for i in 1..12 {
-        let yi = combine(y0, h, &A[i][..i], &k[..i]);
-        k[i] = f(&yi);
-    }
-    let y1 = combine(y0, h, &A[12][..12], &k[..12]);
-    let (mut e5, mut e3) = (0.0, 0.0);
-    for n in 0..N {
-        let sk = tol.atol + tol.rtol * y0[n].abs().max(y1[n].abs());
-        let (mut d5, mut d3) = (0.0, 0.0);
-        for i in 0..12 {
-            d5 += E5[i] * k[i][n];
-            d3 += E3[i] * k[i][n];
-        }
-        e5 += (d5 / sk) * (d5 / sk);
-        e3 += (d3 / sk) * (d3 / sk);
-    }
-    let deno = e5 + 0.01 * e3;
-    let err = if deno > 0.0 {
-        h.abs() * e5 / (N as f64 * deno).sqrt()
-    } else {
-        0.0
-    };
-    Step {
-        y0: *y0,
-        h,
-        k,
-        y1,
-        err,
-    }
-}
-
-impl<const N: usize> Step<N> {
-    /// Builds the dense output of this (accepted) step; `k13 = f(y1)` must be given. Costs
-    /// [`DENSE_EVALS`] further right-hand-side evaluations.
-    pub(crate) fn dense(
-        &mut self,
+    fn step(
         f: &mut impl FnMut(&[f64; N]) -> [f64; N],
-        k13: &[f64; N],
-    ) -> Dense<N> {
+        y0: &[f64; N],
+        k1: &[f64; N],
+        h: f64,
+        tol: Tolerance,
+    ) -> Self {
+        let mut k = [[0.0; N]; 16];
+        k[0] = *k1;
+        for i in 1..12 {
+            let yi = combine(y0, h, &A[i][..i], &k[..i]);
+            k[i] = f(&yi);
+        }
+        let y1 = combine(y0, h, &A[12][..12], &k[..12]);
+        let (mut e5, mut e3) = (0.0, 0.0);
+        for n in 0..N {
+            let sk = tol.scale(y0[n], y1[n]);
+            let (mut d5, mut d3) = (0.0, 0.0);
+            for i in 0..12 {
+                d5 += E5[i] * k[i][n];
+                d3 += E3[i] * k[i][n];
+            }
+            e5 += (d5 / sk) * (d5 / sk);
+            e3 += (d3 / sk) * (d3 / sk);
+        }
+        let deno = e5 + 0.01 * e3;
+        let err = if deno > 0.0 {
+            h.abs() * e5 / (N as f64 * deno).sqrt()
+        } else {
+            0.0
+        };
+        Step {
+            y0: *y0,
+            h,
+            k,
+            y1,
+            err,
+        }
+    }
+
+    fn y1(&self) -> &[f64; N] {
+        &self.y1
+    }
+
+    fn err(&self) -> f64 {
+        self.err
+    }
+
+    /// DOP853 does not evaluate f(y1) in a step.
+    fn f1(&self) -> Option<[f64; N]> {
+        None
+    }
+
+    fn dense(&mut self, f: &mut impl FnMut(&[f64; N]) -> [f64; N], f1: &[f64; N]) -> Dense<N> {
         let h = self.h;
-        self.k[12] = *k13;
+        self.k[12] = *f1;
         for i in 13..16 {
             let yi = combine(&self.y0, h, &A[i][..i], &self.k[..i]);
             self.k[i] = f(&yi);
@@ -125,14 +114,15 @@ impl<const N: usize> Step<N> {
         }
         Dense { y0: self.y0, r }
     }
+
+    /// Hairer's rule with exponent 1/8, at most 6 times larger.
+    fn factor(err: f64) -> f64 {
+        step_factor(err, 8.0, 6.0)
+    }
 }
 
-/// Right-hand-side evaluations that [`Step::dense`] adds.
-pub(crate) const DENSE_EVALS: u64 = 3;
-
-impl<const N: usize> Dense<N> {
-    /// The interpolated state at the fraction `theta` ∈ \[0, 1\] of the step.
-    pub(crate) fn eval(&self, theta: f64) -> [f64; N] {
+impl<const N: usize> DenseOutput<N> for Dense<N> {
+    fn eval(&self, theta: f64) -> [f64; N] {
         let s = theta;
         let s1 = 1.0 - theta;
         let r = &self.r;
@@ -148,46 +138,6 @@ impl<const N: usize> Dense<N> {
         }
         y
     }
-}
-
-/// Factor by which to multiply the step after a step with error norm `err` (Hairer's rule with
-/// safety factor 0.9, exponent 1/8, at most 6 times larger and at least 5 times smaller).
-pub(crate) fn step_factor(err: f64) -> f64 {
-    if err <= 0.0 {
-        return 6.0;
-    }
-    (0.9 * err.powf(-1.0 / 8.0)).clamp(0.2, 6.0)
-}
-
-/// Hairer's initial step-size guess for a method of order `order` starting at `y0` with
-/// derivative `f0`, at most `h_max`. Costs one right-hand-side evaluation.
-pub(crate) fn initial_step<const N: usize>(
-    f: &mut impl FnMut(&[f64; N]) -> [f64; N],
-    y0: &[f64; N],
-    f0: &[f64; N],
-    h_max: f64,
-    order: i32,
-    tol: Tolerance,
-) -> f64 {
-    let sk: [f64; N] = std::array::from_fn(|n| tol.atol + tol.rtol * y0[n].abs());
-    let norm = |v: &[f64; N]| -> f64 { (0..N).map(|n| (v[n] / sk[n]).powi(2)).sum::<f64>().sqrt() };
-    let (dnf, dny) = (norm(f0), norm(y0));
-    let h = if dnf <= 1e-5 || dny <= 1e-5 {
-        1e-6
-    } else {
-        0.01 * dny / dnf
-    }
-    .min(h_max);
-    let y1: [f64; N] = std::array::from_fn(|n| y0[n] + h * f0[n]);
-    let f1 = f(&y1);
-    let df: [f64; N] = std::array::from_fn(|n| f1[n] - f0[n]);
-    let der12 = (norm(&df) / h).max(dnf);
-    let h1 = if der12 <= 1e-15 {
-        (h * 1e-3).max(1e-6)
-    } else {
-        (0.01 / der12).powf(1.0 / f64::from(order))
-    };
-    (100.0 * h).min(h1).min(h_max)
 }
 
 /// Runge-Kutta matrix a_ij (row i = stage i + 1); row 12 holds the 8th-order weights b_j.

@@ -54,18 +54,25 @@ impl ArmParams {
 
     /// The gravity torques G(q) \[N·m\] (the torques that hold the arm still without friction).
     pub fn gravity(&self, q: [f64; 2]) -> Vector2<f64> {
+        self.gravity_c(q[0].cos(), (q[0] + q[1]).cos())
+    }
+
+    /// G(q) from cos q1 and cos(q1 + q2).
+    fn gravity_c(&self, c1: f64, c12: f64) -> Vector2<f64> {
         let Self { m1, m2, l1, l2, g } = *self;
-        let c12 = (q[0] + q[1]).cos();
         let g2 = m2 * l2 * g * c12;
-        Vector2::new((m1 + m2) * l1 * g * q[0].cos() + g2, g2)
+        Vector2::new((m1 + m2) * l1 * g * c1 + g2, g2)
     }
 
     /// Everything in the equations of motion except the inertia and friction terms, for one
     /// state: M(q), and the bias torques C(q, q̇) q̇ + G(q).
+    /// Two `sin_cos` calls give every trigonometric value needed, cos(q1 + q2) by the addition
+    /// theorem (this is the right-hand side's hot path).
     pub(crate) fn terms(&self, q: [f64; 2], dq: [f64; 2]) -> (Matrix2<f64>, Vector2<f64>) {
+        let (s1, c1) = q[0].sin_cos();
         let (s2, c2) = q[1].sin_cos();
         let m = self.mass_matrix_c2(c2);
-        let bias = self.coriolis_s2(s2, dq) + self.gravity(q);
+        let bias = self.coriolis_s2(s2, dq) + self.gravity_c(c1, c1 * c2 - s1 * s2);
         (m, bias)
     }
 

@@ -24,14 +24,14 @@
 //! Every step-size decision depends only on the plant state (including its `h_next`), the input
 //! torque and the interval length, so equal inputs give bit-identical results.
 
-use super::config::{FrictionModel, PlantConfig, Stiction};
-use super::dop853::{self, Tolerance};
+use super::config::{FrictionModel, PlantConfig, SolverMethod, Stiction};
 use super::events;
 use super::friction::sgn;
 use super::lugre::LuGreModel;
-use super::modes::{JointMode, StaticModel};
+use super::modes::{JointMode, Point, StaticModel};
 use super::plant::{PlantState, StepError, StepStats};
-use super::rosenbrock;
+use super::rk::{initial_step, DenseOutput, PairStep, Tolerance};
+use super::{dop853, dopri5, rosenbrock};
 
 /// Most events located in one communication interval before the plant gives up (a Zeno-like
 /// cascade of switches would otherwise never finish).
@@ -66,42 +66,41 @@ pub(crate) fn has_events(config: &PlantConfig) -> bool {
     )
 }
 
-/// The modes at state `y` for a static model: chosen from the coupled dynamics in stick-slip
-/// mode, the sign of each velocity (sgn 0 = 0) in map mode. Returns the dynamics evaluations
-/// spent as well.
-pub(crate) fn modes_at(
-    model: &StaticModel,
-    config: &PlantConfig,
-    y: &[f64; 4],
-) -> ([JointMode; 2], u64) {
+/// The modes at `p` (state `y`) for a static model: chosen from the coupled dynamics in
+/// stick-slip mode, the sign of each velocity (sgn 0 = 0) in map mode.
+pub(crate) fn modes_at(model: &StaticModel, config: &PlantConfig, p: &Point) -> [JointMode; 2] {
     if !has_events(config) {
         // No discontinuity: one smooth right-hand side everywhere.
-        return ([JointMode::Slide(0.0); 2], 0);
+        return [JointMode::Slide(0.0); 2];
     }
     match config.stiction {
-        Stiction::StickSlip => model.select(y),
-        Stiction::Map => (
-            [JointMode::Slide(sgn(y[2])), JointMode::Slide(sgn(y[3]))],
-            0,
-        ),
+        Stiction::StickSlip => model.select(p),
+        Stiction::Map => {
+            let [v1, v2] = p.velocities();
+            [JointMode::Slide(sgn(v1)), JointMode::Slide(sgn(v2))]
+        }
     }
 }
 
 /// Event-function values at `y` in `modes` (None for joints without an event), and the
-/// dynamics evaluations spent.
+/// dynamics evaluations spent; `p`, if given, is the point of `y`.
 fn event_values(
     model: &StaticModel,
     modes: [JointMode; 2],
     y: &[f64; 4],
+    p: Option<&Point>,
 ) -> ([Option<f64>; 2], u64) {
     let stuck = modes.contains(&JointMode::Stuck);
-    let solved = stuck.then(|| model.solve(y, modes));
+    let solved = stuck.then(|| match p {
+        Some(p) => model.solve_at(p, modes),
+        None => model.solve(y, modes),
+    });
     let values = [0, 1].map(|i| match modes[i] {
         JointMode::Slide(s) if s != 0.0 => Some(s * y[2 + i]),
         JointMode::Slide(_) => None,
         JointMode::Stuck => solved.map(|s| model.holding_margin(i, s.tau_f[i])),
     });
-    (values, u64::from(stuck))
+    (values, u64::from(stuck && p.is_none()))
 }
 
 /// Whether event value `g` at the end of a step means the event happened in the step: a
@@ -170,6 +169,32 @@ fn advance_static(
     tau: [f64; 2],
     h_comm: f64,
 ) -> Result<(PlantState, StepStats), StepError> {
+    match config.solver.method {
+        SolverMethod::Dopri5 => advance_with::<dopri5::Step<4>>(config, state, tau, h_comm),
+        SolverMethod::Dop853 => advance_with::<dop853::Step<4>>(config, state, tau, h_comm),
+    }
+}
+
+/// f(y1) of the accepted step `st` in its segment's modes: the step's own last stage (first
+/// same as last) or one evaluation.
+fn end_derivative<P: PairStep<4>>(
+    st: &P,
+    rhs: &mut impl FnMut(&[f64; 4]) -> [f64; 4],
+    stats: &mut StepStats,
+) -> [f64; 4] {
+    st.f1().unwrap_or_else(|| {
+        stats.rhs_evals += 1;
+        rhs(st.y1())
+    })
+}
+
+/// The static-model driver on the Runge-Kutta pair `P`.
+fn advance_with<P: PairStep<4>>(
+    config: &PlantConfig,
+    state: &PlantState,
+    tau: [f64; 2],
+    h_comm: f64,
+) -> Result<(PlantState, StepStats), StepError> {
     let model = StaticModel::new(config, tau);
     let tol = tolerance(config);
     let h_max = config.solver.max_step;
@@ -177,8 +202,10 @@ fn advance_static(
     let mut y = [state.q[0], state.q[1], state.dq[0], state.dq[1]];
     let mut h_prop = state.h_next;
     let mut t = 0.0;
-    let (mut modes, n) = modes_at(&model, config, &y);
-    stats.rhs_evals += n;
+    // The point of the state a segment starts from: its modes and first stage share it.
+    let mut point = model.point(&y);
+    stats.rhs_evals += 1;
+    let mut modes = modes_at(&model, config, &point);
     'segments: while t < h_comm {
         if modes == [JointMode::Stuck; 2] {
             // Nothing moves and the holding torques stay constant until the input changes.
@@ -187,13 +214,12 @@ fn advance_static(
         let segment_modes = modes;
         let model_ref = &model;
         let mut rhs = move |y: &[f64; 4]| model_ref.rhs(y, segment_modes);
-        let mut k1 = rhs(&y);
-        stats.rhs_evals += 1;
+        let mut k1 = model.rhs_at(&point, modes);
         if !(h_prop > 0.0 && h_prop.is_finite()) {
-            h_prop = dop853::initial_step(&mut rhs, &y, &k1, h_max.min(h_comm - t), 8, tol);
+            h_prop = initial_step(&mut rhs, &y, &k1, h_max.min(h_comm - t), P::ORDER, tol);
             stats.rhs_evals += 1;
         }
-        let (mut g0, n) = event_values(&model, modes, &y);
+        let (mut g0, n) = event_values(&model, modes, &y, Some(&point));
         stats.rhs_evals += n;
         let mut after_reject = false;
         loop {
@@ -202,13 +228,14 @@ fn advance_static(
             let h_try = h_prop.min(h_max);
             let last = reaches_end(h_try, remaining);
             let h = if last { remaining } else { h_try };
-            let mut st = dop853::step(&mut rhs, &y, &k1, h, tol);
-            stats.rhs_evals += dop853::STAGE_EVALS;
-            let finite = st.y1.iter().all(|x| x.is_finite());
-            if !(st.err <= 1.0 && finite) {
+            let mut st = P::step(&mut rhs, &y, &k1, h, tol);
+            stats.rhs_evals += P::STEP_EVALS;
+            let (err, y1) = (st.err(), *st.y1());
+            let finite = y1.iter().all(|x| x.is_finite());
+            if !(err <= 1.0 && finite) {
                 stats.rejected += 1;
-                let fac = if st.err.is_finite() && finite {
-                    dop853::step_factor(st.err).min(1.0)
+                let fac = if err.is_finite() && finite {
+                    P::factor(err).min(1.0)
                 } else {
                     0.2
                 };
@@ -216,7 +243,7 @@ fn advance_static(
                 after_reject = true;
                 continue;
             }
-            let (g1, n) = event_values(&model, modes, &st.y1);
+            let (g1, n) = event_values(&model, modes, &y1, None);
             stats.rhs_evals += n;
             let fired: Vec<usize> = (0..2)
                 .filter(|&i| g1[i].is_some_and(|g| triggered(modes[i], g)))
@@ -233,18 +260,18 @@ fn advance_static(
                 continue;
             }
             stats.steps += 1;
-            h_prop = next_step(h, h_try, st.err, after_reject, dop853::step_factor);
+            h_prop = next_step(h, h_try, err, after_reject, P::factor);
             after_reject = false;
             if !fired.is_empty() {
-                let k13 = rhs(&st.y1);
-                let dense = st.dense(&mut rhs, &k13);
-                stats.rhs_evals += 1 + dop853::DENSE_EVALS;
+                let f1 = end_derivative(&st, &mut rhs, &mut stats);
+                let dense = st.dense(&mut rhs, &f1);
+                stats.rhs_evals += P::DENSE_EVALS;
                 // The earliest of the events in this step ends the segment.
                 let mut first = (f64::INFINITY, 0);
                 for &i in &fired {
                     let g = |theta: f64| {
                         let yi = dense.eval(theta);
-                        let (v, n) = event_values(&model, modes, &yi);
+                        let (v, n) = event_values(&model, modes, &yi, None);
                         stats.rhs_evals += n;
                         v[i].unwrap_or(0.0)
                     };
@@ -269,34 +296,33 @@ fn advance_static(
                         "more than {MAX_EVENTS} stick/slip events in one communication interval"
                     )));
                 }
+                point = model.point(&y);
+                stats.rhs_evals += 1;
                 match config.stiction {
-                    Stiction::StickSlip => {
-                        let (m, n) = model.select(&y);
-                        stats.rhs_evals += n;
-                        modes = m;
-                    }
+                    Stiction::StickSlip => modes = model.select(&point),
                     // The map's sgn 0 = 0 for the joint that stopped; the other joint keeps its
                     // sign until the end of the next internal step.
                     Stiction::Map => modes[joint] = JointMode::Slide(0.0),
                 }
                 continue 'segments;
             }
-            y = st.y1;
+            y = y1;
             g0 = g1;
             if last {
                 break 'segments;
             }
             t += h;
-            if config.stiction == Stiction::Map {
+            if config.stiction == Stiction::Map && has_events(config) {
                 // The map's sign is held for one internal step only.
-                let (m, _) = modes_at(&model, config, &y);
+                let m = [JointMode::Slide(sgn(y[2])), JointMode::Slide(sgn(y[3]))];
                 if m != modes {
+                    point = model.point(&y);
+                    stats.rhs_evals += 1;
                     modes = m;
                     continue 'segments;
                 }
             }
-            k1 = rhs(&y);
-            stats.rhs_evals += 1;
+            k1 = end_derivative(&st, &mut rhs, &mut stats);
         }
     }
     let stuck = modes.map(|m| m == JointMode::Stuck);
@@ -334,7 +360,7 @@ fn advance_lugre(
     stats.rhs_evals += 1 + n;
     let mut h_prop = state.h_next;
     if !(h_prop > 0.0 && h_prop.is_finite()) {
-        h_prop = dop853::initial_step(&mut f, &y, &f0, h_max.min(h_comm), 4, tol);
+        h_prop = initial_step(&mut f, &y, &f0, h_max.min(h_comm), 4, tol);
         stats.rhs_evals += 1;
     }
     let mut t = 0.0;

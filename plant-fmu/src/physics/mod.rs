@@ -8,9 +8,9 @@
 //!   [`FrictionModel`]: none, Coulomb + viscous, the paper's five-parameter Stribeck map
 //!   (optionally asymmetric) and LuGre (one bristle state per joint).
 //! - [`Plant`] integrates the arm over communication intervals with the torque held constant.
-//!   Static friction models use an 8th-order Runge-Kutta pair (DOP853) whose steps end at
-//!   located events: a sliding joint's velocity reaching zero, a stuck joint's holding torque
-//!   reaching its breakaway torque. At such an event the joints stick (velocity exactly 0),
+//!   Static friction models use an explicit Runge-Kutta pair ([`SolverMethod`]: DOPRI5 by
+//!   default, DOP853 for long intervals) whose steps end at located events: a sliding joint's
+//!   velocity reaching zero, a stuck joint's holding torque reaching its breakaway torque. At such an event the joints stick (velocity exactly 0),
 //!   reverse or break away as the coupled equations of motion decide ([`Stiction::StickSlip`]),
 //!   or keep the paper's plain map ([`Stiction::Map`]). LuGre friction is smooth but stiff and
 //!   uses a 4th-order L-stable Rosenbrock method (RODAS4).
@@ -20,6 +20,7 @@
 
 mod config;
 mod dop853;
+mod dopri5;
 mod dynamics;
 mod events;
 mod friction;
@@ -27,9 +28,11 @@ mod integrator;
 mod lugre;
 mod modes;
 mod plant;
+mod rk;
 mod rosenbrock;
 
 pub use config::{
-    ArmParams, FrictionModel, JointFriction, ParamError, PlantConfig, SolverSettings, Stiction,
+    ArmParams, FrictionModel, JointFriction, ParamError, PlantConfig, SolverMethod, SolverSettings,
+    Stiction,
 };
 pub use plant::{Outputs, Plant, PlantState, StepError, StepStats};

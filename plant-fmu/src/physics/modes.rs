@@ -36,6 +36,24 @@ pub(crate) struct Solved {
     pub tau_f: [f64; 2],
 }
 
+/// The mode-independent part of the equations of motion at one state (see
+/// [`StaticModel::point`]).
+pub(crate) struct Point {
+    /// The inertia matrix M(q).
+    m: Matrix2<f64>,
+    /// τ − C(q, q̇) q̇ − G(q).
+    r: Vector2<f64>,
+    /// The joint velocities.
+    dq: [f64; 2],
+}
+
+impl Point {
+    /// The joint velocities q̇ of the state.
+    pub(crate) fn velocities(&self) -> [f64; 2] {
+        self.dq
+    }
+}
+
 /// The arm under a static friction model with constant input torque.
 pub(crate) struct StaticModel<'a> {
     arm: &'a ArmParams,
@@ -55,17 +73,27 @@ impl<'a> StaticModel<'a> {
         }
     }
 
-    /// Solves the equations of motion at state `y = (q1, q2, q̇1, q̇2)` with the joints in
-    /// `modes`: stuck joints get zero acceleration and their constraint torque.
-    pub(crate) fn solve(&self, y: &[f64; 4], modes: [JointMode; 2]) -> Solved {
+    /// The mode-independent terms of the equations of motion at state `y = (q1, q2, q̇1, q̇2)`:
+    /// one evaluation of the arm's dynamics, which every choice of modes at `y` shares.
+    pub(crate) fn point(&self, y: &[f64; 4]) -> Point {
         let dq = [y[2], y[3]];
         let (m, bias) = self.arm.terms([y[0], y[1]], dq);
-        let r = self.tau - bias;
-        let fric = |i: usize, s: Sign| self.joints[i].branch(self.model, dq[i], s);
+        Point {
+            m,
+            r: self.tau - bias,
+            dq,
+        }
+    }
+
+    /// Solves the equations of motion at `p` with the joints in `modes`: stuck joints get
+    /// zero acceleration and their constraint torque.
+    pub(crate) fn solve_at(&self, p: &Point, modes: [JointMode; 2]) -> Solved {
+        let (m, r) = (&p.m, p.r);
+        let fric = |i: usize, s: Sign| self.joints[i].branch(self.model, p.dq[i], s);
         match modes {
             [JointMode::Slide(s1), JointMode::Slide(s2)] => {
                 let b = r - Vector2::new(fric(0, s1), fric(1, s2));
-                let ddq = solve2(&m, &b);
+                let ddq = solve2(m, &b);
                 Solved {
                     ddq,
                     tau_f: [r[0] - b[0], r[1] - b[1]],
@@ -94,10 +122,20 @@ impl<'a> StaticModel<'a> {
         }
     }
 
+    /// [`StaticModel::solve_at`] at state `y`.
+    pub(crate) fn solve(&self, y: &[f64; 4], modes: [JointMode; 2]) -> Solved {
+        self.solve_at(&self.point(y), modes)
+    }
+
+    /// The state derivative (q̇, q̈) at `p` in `modes`.
+    pub(crate) fn rhs_at(&self, p: &Point, modes: [JointMode; 2]) -> [f64; 4] {
+        let s = self.solve_at(p, modes);
+        [p.dq[0], p.dq[1], s.ddq[0], s.ddq[1]]
+    }
+
     /// The state derivative (q̇, q̈) in `modes`.
     pub(crate) fn rhs(&self, y: &[f64; 4], modes: [JointMode; 2]) -> [f64; 4] {
-        let s = self.solve(y, modes);
-        [y[2], y[3], s.ddq[0], s.ddq[1]]
+        self.rhs_at(&self.point(y), modes)
     }
 
     /// How far the holding torque λ of stuck joint `i` is inside its breakaway limits
@@ -109,10 +147,10 @@ impl<'a> StaticModel<'a> {
         up.min(down)
     }
 
-    /// The consistent modes at state `y` in stick-slip mode: joints with nonzero velocity slide
-    /// in their direction of motion, joints at rest stick or break away as the coupled dynamics
-    /// decide. Also returns the number of dynamics evaluations spent.
-    pub(crate) fn select(&self, y: &[f64; 4]) -> ([JointMode; 2], u64) {
+    /// The consistent modes at `p` in stick-slip mode: joints with nonzero velocity slide in
+    /// their direction of motion, joints at rest stick or break away as the coupled dynamics
+    /// decide. Costs no evaluation of the dynamics beyond `p`.
+    pub(crate) fn select(&self, p: &Point) -> [JointMode; 2] {
         let options = |v: f64| -> &'static [JointMode] {
             const AT_REST: [JointMode; 3] = [
                 JointMode::Stuck,
@@ -129,13 +167,11 @@ impl<'a> StaticModel<'a> {
                 &AT_REST
             }
         };
-        let mut evals = 0;
-        for &m1 in options(y[2]) {
-            for &m2 in options(y[3]) {
+        for &m1 in options(p.dq[0]) {
+            for &m2 in options(p.dq[1]) {
                 let modes = [m1, m2];
-                evals += 1;
-                if self.consistent(y, modes) {
-                    return (modes, evals);
+                if self.consistent(p, modes) {
+                    return modes;
                 }
             }
         }
@@ -148,15 +184,15 @@ impl<'a> StaticModel<'a> {
                 JointMode::Slide(sgn(v))
             }
         };
-        ([hold(y[2]), hold(y[3])], evals)
+        [hold(p.dq[0]), hold(p.dq[1])]
     }
 
-    /// Whether `modes` satisfy the stick and breakaway conditions at `y`.
-    fn consistent(&self, y: &[f64; 4], modes: [JointMode; 2]) -> bool {
-        let solved = self.solve(y, modes);
+    /// Whether `modes` satisfy the stick and breakaway conditions at `p`.
+    fn consistent(&self, p: &Point, modes: [JointMode; 2]) -> bool {
+        let solved = self.solve_at(p, modes);
         (0..2).all(|i| match modes[i] {
             JointMode::Stuck => self.holding_margin(i, solved.tau_f[i]) >= 0.0,
-            JointMode::Slide(s) => y[2 + i] != 0.0 || s * solved.ddq[i] > 0.0,
+            JointMode::Slide(s) => p.dq[i] != 0.0 || s * solved.ddq[i] > 0.0,
         })
     }
 }

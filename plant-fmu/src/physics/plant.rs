@@ -147,9 +147,9 @@ impl Plant {
             };
         }
         let model = StaticModel::new(&self.config, tau);
-        let y = [s.q[0], s.q[1], s.dq[0], s.dq[1]];
-        let (modes, _) = integrator::modes_at(&model, &self.config, &y);
-        model.solve(&y, modes)
+        let point = model.point(&[s.q[0], s.q[1], s.dq[0], s.dq[1]]);
+        let modes = integrator::modes_at(&model, &self.config, &point);
+        model.solve_at(&point, modes)
     }
 
     /// Advances the state by `h` seconds with torque `tau` held constant. On error the state is

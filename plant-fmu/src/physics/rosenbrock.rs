@@ -11,7 +11,7 @@
 //! crate) for the same reason as [`super::dop853`]: the step-size proposal has to live in the
 //! plant state, and the step has to fit the plant's communication-step loop.
 
-use super::dop853::Tolerance;
+use super::rk::{self, Tolerance};
 
 /// Dimension of the LuGre plant state (q1, q2, q̇1, q̇2, z1, z2).
 const N: usize = 6;
@@ -134,7 +134,7 @@ pub(crate) fn step(
     // The embedded solution differs from y1 by the last stage increment.
     let mut sum = 0.0;
     for n in 0..N {
-        let sk = tol.atol + tol.rtol * y0[n].abs().max(y1[n].abs());
+        let sk = tol.scale(y0[n], y1[n]);
         sum += (k[5][n] / sk) * (k[5][n] / sk);
     }
     Step {
@@ -147,8 +147,5 @@ pub(crate) fn step(
 /// Step-size factor after a step with error norm `err` (local order 4, safety 0.9, between
 /// 0.2 and 6).
 pub(crate) fn step_factor(err: f64) -> f64 {
-    if err <= 0.0 {
-        return 6.0;
-    }
-    (0.9 * err.powf(-1.0 / 4.0)).clamp(0.2, 6.0)
+    rk::step_factor(err, 4.0, 6.0)
 }
