@@ -161,6 +161,7 @@ impl Model for IlcControllerModel {
         params: &ControllerParams,
         time: f64,
         inputs: &[f64],
+        _feedthrough: bool,
     ) -> CallResult<Torques> {
         let controller = match &mut self.controller {
             Some(c) => c,

@@ -1117,7 +1117,7 @@ mod tests {
         }
         fn parameters_changed(&mut self) {}
         fn reset(&mut self) {}
-        fn outputs(&mut self, k: &f64, _: f64, u: &[f64]) -> CallResult<f64> {
+        fn outputs(&mut self, k: &f64, _: f64, u: &[f64], _: bool) -> CallResult<f64> {
             Ok(u[0] + k)
         }
         fn do_step(&mut self, _: f64, _: f64, _: &[f64], _: &mut Vec<Record>) -> CallResult {

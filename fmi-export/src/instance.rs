@@ -143,7 +143,12 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    fn lookup(vr: u32, want: &str) -> CallResult<&'static VariableSpec<M::Params, M::Outputs>> {
+    /// The variable `vr`, which must be of base type `want` (`None`: String, which no
+    /// variable is).
+    fn lookup(
+        vr: u32,
+        want: Option<BaseType>,
+    ) -> CallResult<&'static VariableSpec<M::Params, M::Outputs>> {
         let table = M::variables();
         let spec = variables::by_vr(table, vr).ok_or_else(|| {
             Failure::error(format!(
@@ -151,11 +156,13 @@ impl<M: Model> Instance<M> {
                 table.len() - 1
             ))
         })?;
-        let have = spec.base_type().name();
-        if have != want {
+        let have = spec.base_type();
+        if Some(have) != want {
             return Err(Failure::error(format!(
-                "value reference {vr} ({}) is a {have} variable, not {want}",
-                spec.name
+                "value reference {vr} ({}) is a {} variable, not {}",
+                spec.name,
+                have.name(),
+                want.map_or("String", BaseType::name)
             )));
         }
         Ok(spec)
@@ -170,18 +177,37 @@ impl<M: Model> Instance<M> {
         mut put: impl FnMut(usize, Value),
     ) -> CallResult {
         let mut outputs = None;
+        let mut feedthrough = None;
         for (i, &vr) in vrs.iter().enumerate() {
-            let spec = Self::lookup(vr, want.name())?;
+            let spec = Self::lookup(vr, Some(want))?;
             let value = match spec.access {
                 Access::Input(j) => Value::Real(self.inputs[j]),
                 Access::Output { get, .. } => {
                     let o = match &outputs {
                         Some(o) => o,
-                        None => outputs.insert(self.model.outputs(
-                            &self.config,
-                            self.time,
-                            &self.inputs,
-                        )?),
+                        None => {
+                            // Whether any requested output has direct feedthrough (else the
+                            // model may skip evaluating those).
+                            let needed = *feedthrough.get_or_insert_with(|| {
+                                vrs.iter().any(|&vr| {
+                                    variables::by_vr(M::variables(), vr).is_some_and(|s| {
+                                        matches!(
+                                            s.access,
+                                            Access::Output {
+                                                feedthrough: true,
+                                                ..
+                                            }
+                                        )
+                                    })
+                                })
+                            });
+                            outputs.insert(self.model.outputs(
+                                &self.config,
+                                self.time,
+                                &self.inputs,
+                                needed,
+                            )?)
+                        }
                     };
                     Value::Real(get(o))
                 }
@@ -202,21 +228,20 @@ impl<M: Model> Instance<M> {
         vrs: &[u32],
         value: impl Fn(usize) -> Value,
     ) -> CallResult {
-        let mut config = self.config.clone();
-        let mut inputs = self.inputs.clone();
-        let mut params_changed = false;
+        // Everything is checked before anything is written (a failed call changes nothing);
+        // parameters go to a copy of the configuration, made only if one is set.
+        let mut config = None;
         for (i, &vr) in vrs.iter().enumerate() {
-            let spec = Self::lookup(vr, want.name())?;
+            let spec = Self::lookup(vr, Some(want))?;
             let v = value(i);
             match (spec.access, v) {
-                (Access::Input(j), Value::Real(x)) => {
+                (Access::Input(_), Value::Real(x)) => {
                     if !x.is_finite() {
                         return Err(Failure::error(format!(
                             "input {} = {x} is not a finite number",
                             spec.name
                         )));
                     }
-                    inputs[j] = x;
                 }
                 (Access::Output { .. }, _) => {
                     return Err(Failure::error(format!(
@@ -231,15 +256,20 @@ impl<M: Model> Instance<M> {
                     )))
                 }
                 _ => {
-                    spec.set_param_value(&mut config, v)
-                        .map_err(Failure::error)?;
-                    params_changed = true;
+                    let config = config.get_or_insert_with(|| self.config.clone());
+                    spec.set_param_value(config, v).map_err(Failure::error)?;
                 }
             }
         }
-        self.config = config;
-        self.inputs = inputs;
-        if params_changed {
+        for (i, &vr) in vrs.iter().enumerate() {
+            if let (Ok(spec), Value::Real(x)) = (Self::lookup(vr, Some(want)), value(i)) {
+                if let Access::Input(j) = spec.access {
+                    self.inputs[j] = x;
+                }
+            }
+        }
+        if let Some(config) = config {
+            self.config = config;
             self.model.parameters_changed();
         }
         Ok(())
@@ -292,7 +322,7 @@ impl<M: Model> Instance<M> {
     pub fn string_access(&mut self, vrs: &[u32]) -> CallResult {
         match vrs.first() {
             None => Ok(()),
-            Some(&vr) => Self::lookup(vr, "String").map(|_| ()),
+            Some(&vr) => Self::lookup(vr, None).map(|_| ()),
         }
     }
 

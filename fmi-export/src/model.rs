@@ -66,11 +66,15 @@ pub trait Model: Sized + Send + 'static {
     fn reset(&mut self);
 
     /// The outputs at `time` with the current `inputs` (called before initialization, too).
+    /// `feedthrough` says whether an output with direct feedthrough (`Access::Output {
+    /// feedthrough: true, .. }`) is among those requested; when it is false the model may
+    /// leave those outputs unevaluated, as the framework reads only the others.
     fn outputs(
         &mut self,
         params: &Self::Params,
         time: f64,
         inputs: &[f64],
+        feedthrough: bool,
     ) -> CallResult<Self::Outputs>;
 
     /// `fmi2DoStep` from `time` over `h` (both checked by the framework) with `inputs` held;

@@ -54,6 +54,17 @@ fn compare(inst: &Inst, config: PlantConfig, steps: usize) -> Outputs {
             bits(&output_vector(&last)),
             "step {k}: FMU {through_fmu:?} vs library {last:?}"
         );
+        // Subsets, with and without the feedthrough outputs (the friction torques, which the
+        // FMU evaluates only when one of them is requested), in any order.
+        for (names, expected) in [
+            (vec!["dq2", "q1"], vec![last.dq[1], last.q[0]]),
+            (vec!["tau_f2", "q2"], vec![last.tau_f[1], last.q[1]]),
+            (vec!["q1", "tau_f1", "dq1"], vec![last.q[0], last.tau_f[0], last.dq[0]]),
+        ] {
+            let (status, values) = inst.get_real(&names);
+            assert_eq!(status, OK);
+            assert_eq!(bits(&values), bits(&expected), "step {k}: {names:?}");
+        }
     }
     last
 }

@@ -82,7 +82,15 @@ impl Model for TwoLinkArm {
         self.plant = None;
     }
 
-    fn outputs(&mut self, params: &PlantConfig, _time: f64, inputs: &[f64]) -> CallResult<Outputs> {
+    /// The friction torques (the only outputs with feedthrough) cost an evaluation of the
+    /// equations of motion; without `feedthrough` they are left NaN, unread.
+    fn outputs(
+        &mut self,
+        params: &PlantConfig,
+        _time: f64,
+        inputs: &[f64],
+        feedthrough: bool,
+    ) -> CallResult<Outputs> {
         let tau = input_torques(inputs)?;
         let plant = match &mut self.plant {
             Some(plant) => plant,
@@ -91,7 +99,15 @@ impl Model for TwoLinkArm {
                     .map_err(|e| Failure::error(format!("cannot compute the outputs: {e}")))?,
             ),
         };
-        Ok(plant.outputs(tau))
+        if feedthrough {
+            return Ok(plant.outputs(tau));
+        }
+        let state = plant.state();
+        Ok(Outputs {
+            q: state.q,
+            dq: state.dq,
+            tau_f: [f64::NAN; 2],
+        })
     }
 
     fn do_step(&mut self, time: f64, h: f64, inputs: &[f64], log: &mut Vec<Record>) -> CallResult {
