@@ -172,35 +172,41 @@ CASES = {
 }
 
 
+#: scipy's implementation of each of the plant's Runge-Kutta pairs (``solver.method``).
+SCIPY_METHODS = {"dop853": "DOP853", "dopri5": "RK45"}
+
+
 def bench_solver(rust_figures, figures):
     for name, (p, tau, dq0, friction) in CASES.items():
         rhs = rhs_for(p, tau, friction)
         x0 = [-1.0, 1.0, *dq0]
 
-        def solve(rtol, atol):
-            s = solve_ivp(rhs, (0.0, 1.0), x0, method="DOP853", rtol=rtol, atol=atol, t_eval=CHECKPOINTS)
+        def solve(method, rtol, atol, **kwargs):
+            s = solve_ivp(rhs, (0.0, 1.0), x0, method=method, rtol=rtol, atol=atol, **kwargs)
             assert s.success, s.message
             return s
 
-        reference = solve(1e-13, 1e-15)
+        reference = solve("DOP853", 1e-13, 1e-15, t_eval=CHECKPOINTS)
         if friction is not None:
             # The smooth segment: no velocity reaches zero.
             assert np.min(np.abs(reference.y[2:])) >= 1.0
-        chosen = None
-        for k in range(52, 11, -1):
-            rtol = 10.0 ** (-k / 4.0)
-            s = solve(rtol, rtol / 100.0)
-            error = float(np.max(np.abs(s.y[:2] - reference.y[:2])))
-            if error > ACCURACY:
-                break
-            chosen = (rtol, error, s.nfev)
-        rtol, error, nfev = chosen
-        # The same steps without output at the checkpoints: nfev less the dense output's.
-        plain = solve_ivp(rhs, (0.0, 1.0), x0, method="DOP853", rtol=rtol, atol=rtol / 100.0)
-        figures[f"scipy.{name}.rtol"] = [rtol]
-        figures[f"scipy.{name}.error"] = [error]
-        figures[f"scipy.{name}.rhs_per_s"] = [nfev / 1.0]
-        figures[f"scipy.{name}.rhs_per_s_no_output"] = [plain.nfev / 1.0]
+        for label, method in SCIPY_METHODS.items():
+            chosen = None
+            for k in range(52, 11, -1):
+                rtol = 10.0 ** (-k / 4.0)
+                s = solve(method, rtol, rtol / 100.0, t_eval=CHECKPOINTS)
+                error = float(np.max(np.abs(s.y[:2] - reference.y[:2])))
+                if error > ACCURACY:
+                    break
+                chosen = (rtol, error, s.nfev)
+            rtol, error, nfev = chosen
+            # The same steps without output at the checkpoints.
+            plain = solve(method, rtol, rtol / 100.0)
+            key = f"scipy.{name}.{label}"
+            figures[f"{key}.rtol"] = [rtol]
+            figures[f"{key}.error"] = [error]
+            figures[f"{key}.rhs_per_s"] = [nfev / 1.0]
+            figures[f"{key}.rhs_per_s_no_output"] = [plain.nfev / 1.0]
         rust = rust_figures.get(f"{name}.reference")
         if rust is not None:
             rust_q = np.array(rust).reshape(-1, 2).T

@@ -1,7 +1,9 @@
-//! Solver work of the plant's integrator (DOP853 with stick-slip handling): right-hand-side
-//! evaluations per simulated second needed for 1e-8 absolute accuracy in q, written to
+//! Solver work of the plant's integrator with either Runge-Kutta pair (`solver.method` =
+//! dop853 or dopri5, with stick-slip handling): right-hand-side evaluations per simulated
+//! second needed for 1e-8 absolute accuracy in q, written to
 //! `<ILCOSIM_BENCH_OUT>/solver_work.txt` for `cargo xtask bench`, which compares them with
-//! scipy's DOP853 on the same equations (`benches/python/fmpy_trial.py`). A count, not a
+//! scipy's implementation of the same pair (DOP853, and RK45 for dopri5) on the same
+//! equations (`benches/python/fmpy_trial.py`). A count, not a
 //! timing, so this is a plain program (`harness = false`), not a criterion benchmark.
 //!
 //! Two runs of 1 s, each read at 10 checkpoints (one `Plant::step` of 0.1 s each, the
@@ -18,7 +20,7 @@
 //! The tolerance is scanned, rtol = 10^(−k/4), atol = rtol/100 (the plant's default
 //! ratio), k = 12..=52; the result is the loosest rtol at which it and every tighter one
 //! has max |q − q_ref| ≤ 1e-8 over the checkpoints, against a reference at rtol = 1e-13,
-//! atol = 1e-15. The reference values are written too, so the Python side can check that
+//! atol = 1e-15 (DOP853). The reference values are written too, so the Python side can check that
 //! both solve the same equations. `rhs_per_s_no_output` is the same tolerance integrated in
 //! one step of 1 s (no internal step shortened to end at a checkpoint).
 
@@ -26,7 +28,7 @@
 mod common;
 
 use common::Figures;
-use plant_fmu::physics::{FrictionModel, Plant, PlantConfig, SolverSettings};
+use plant_fmu::physics::{FrictionModel, Plant, PlantConfig, SolverMethod, SolverSettings};
 
 /// Required accuracy in q \[rad\].
 const ACCURACY: f64 = 1e-8;
@@ -50,11 +52,12 @@ struct Run {
 }
 
 impl Case {
-    fn run(&self, rtol: f64, atol: f64) -> Run {
+    fn run(&self, method: SolverMethod, rtol: f64, atol: f64) -> Run {
         let mut config = self.config;
         config.solver = SolverSettings {
             rtol,
             atol,
+            method,
             ..config.solver
         };
         let mut plant = Plant::new(config).expect("valid plant");
@@ -101,7 +104,7 @@ fn main() {
     ];
     let mut figures = Figures::default();
     for case in &cases {
-        let reference = case.run(1e-13, 1e-15);
+        let reference = case.run(SolverMethod::Dop853, 1e-13, 1e-15);
         if case.config.friction == FrictionModel::CoulombViscous {
             assert_eq!(reference.events, 0, "the smooth segment has an event");
             assert!(
@@ -110,44 +113,49 @@ fn main() {
                 reference.min_speed
             );
         }
-        // From the tightest tolerance up, while the accuracy holds.
-        let mut chosen = None;
-        for k in (12..=52).rev() {
-            let rtol = 10f64.powf(-f64::from(k) / 4.0);
-            let run = case.run(rtol, rtol / 100.0);
-            let error = run
-                .q
-                .iter()
-                .zip(&reference.q)
-                .flat_map(|(a, b)| [(a[0] - b[0]).abs(), (a[1] - b[1]).abs()])
-                .fold(0.0, f64::max);
-            if error > ACCURACY {
-                break;
+        for (method, label) in [
+            (SolverMethod::Dop853, "dop853"),
+            (SolverMethod::Dopri5, "dopri5"),
+        ] {
+            let key = |figure: &str| format!("{}.{label}.{figure}", case.name);
+            // From the tightest tolerance up, while the accuracy holds.
+            let mut chosen = None;
+            for k in (12..=52).rev() {
+                let rtol = 10f64.powf(-f64::from(k) / 4.0);
+                let run = case.run(method, rtol, rtol / 100.0);
+                let error = run
+                    .q
+                    .iter()
+                    .zip(&reference.q)
+                    .flat_map(|(a, b)| [(a[0] - b[0]).abs(), (a[1] - b[1]).abs()])
+                    .fold(0.0, f64::max);
+                if error > ACCURACY {
+                    break;
+                }
+                chosen = Some((rtol, error, run.rhs_evals));
             }
-            chosen = Some((rtol, error, run.rhs_evals));
+            let (rtol, error, evals) = chosen.expect("even the tightest tolerance misses 1e-8");
+            // The same tolerance in one step of 1 s: no steps shortened to end at checkpoints.
+            let mut config = case.config;
+            config.solver.rtol = rtol;
+            config.solver.atol = rtol / 100.0;
+            config.solver.method = method;
+            let mut plant = Plant::new(config).expect("valid plant");
+            let unclipped = plant.step(case.tau, CHECKPOINTS as f64 * DT).expect("step");
+            let simulated = CHECKPOINTS as f64 * DT;
+            eprintln!(
+                "{} {label}: rtol {rtol:.2e}: max |q - q_ref| = {error:.2e}, {evals} RHS \
+                 evaluations",
+                case.name
+            );
+            figures.put(&key("rtol"), &[rtol]);
+            figures.put(&key("error"), &[error]);
+            figures.put(&key("rhs_per_s"), &[evals as f64 / simulated]);
+            figures.put(
+                &key("rhs_per_s_no_output"),
+                &[unclipped.rhs_evals as f64 / simulated],
+            );
         }
-        let (rtol, error, evals) = chosen.expect("even the tightest tolerance misses 1e-8");
-        // The same tolerance in one step of 1 s: no steps shortened to end at checkpoints.
-        let mut config = case.config;
-        config.solver.rtol = rtol;
-        config.solver.atol = rtol / 100.0;
-        let mut plant = Plant::new(config).expect("valid plant");
-        let unclipped = plant.step(case.tau, CHECKPOINTS as f64 * DT).expect("step");
-        let simulated = CHECKPOINTS as f64 * DT;
-        eprintln!(
-            "{}: rtol {rtol:.2e}: max |q - q_ref| = {error:.2e}, {evals} RHS evaluations",
-            case.name
-        );
-        figures.put(&format!("{}.rtol", case.name), &[rtol]);
-        figures.put(&format!("{}.error", case.name), &[error]);
-        figures.put(
-            &format!("{}.rhs_per_s", case.name),
-            &[evals as f64 / simulated],
-        );
-        figures.put(
-            &format!("{}.rhs_per_s_no_output", case.name),
-            &[unclipped.rhs_evals as f64 / simulated],
-        );
         let flat: Vec<f64> = reference.q.iter().flat_map(|q| *q).collect();
         figures.put(&format!("{}.reference", case.name), &flat);
     }

@@ -341,38 +341,38 @@ pub fn run(ws: &Workspace, options: Options) -> Result<()> {
         step_py / step_fmu,
         ((e_py - e_cosim) / e_cosim).abs()
     );
-    for (case, label) in [
-        (
-            "frictionless",
-            "4 RHS evals/s for 1e-8 in q, frictionless: plant / scipy",
-        ),
-        (
-            "coulomb_viscous",
-            "4 RHS evals/s for 1e-8 in q, Coulomb+viscous: plant / scipy",
-        ),
+    for (case, case_label) in [
+        ("frictionless", "frictionless"),
+        ("coulomb_viscous", "Coulomb+viscous"),
     ] {
-        let rust = s.get(&format!("{case}.rhs_per_s"))?;
-        let scipy = p.get(&format!("scipy.{case}.rhs_per_s"))?;
-        let ratio = rust / scipy;
-        row(
-            &mut t,
-            label,
-            format!("{rust:.0}"),
-            format!("{scipy:.0}"),
-            ratio,
-            "<= 1.0",
-            verdict(ratio, 1.0, true),
-        );
+        for (method, scipy_method) in [("dop853", "DOP853"), ("dopri5", "RK45")] {
+            let plant = |figure: &str| s.get(&format!("{case}.{method}.{figure}"));
+            let scipy = |figure: &str| p.get(&format!("scipy.{case}.{method}.{figure}"));
+            let (rust, reference) = (plant("rhs_per_s")?, scipy("rhs_per_s")?);
+            let ratio = rust / reference;
+            row(
+                &mut t,
+                &format!("4 RHS evals/s, 1e-8 in q, {case_label}: {method} / scipy {scipy_method}"),
+                format!("{rust:.0}"),
+                format!("{reference:.0}"),
+                ratio,
+                "<= 1.0",
+                verdict(ratio, 1.0, true),
+            );
+            let _ = writeln!(
+                t,
+                "  rtol plant {:.2e} / scipy {:.2e}; without checkpoint output {:.0} / {:.0} \
+                 ({:.3})",
+                plant("rtol")?,
+                scipy("rtol")?,
+                plant("rhs_per_s_no_output")?,
+                scipy("rhs_per_s_no_output")?,
+                plant("rhs_per_s_no_output")? / scipy("rhs_per_s_no_output")?,
+            );
+        }
         let _ = writeln!(
             t,
-            "  rtol plant {:.2e} / scipy {:.2e}; without checkpoint output {:.0} / {:.0} \
-             ({:.3}); references differ by {:.1e} rad",
-            s.get(&format!("{case}.rtol"))?,
-            p.get(&format!("scipy.{case}.rtol"))?,
-            s.get(&format!("{case}.rhs_per_s_no_output"))?,
-            p.get(&format!("scipy.{case}.rhs_per_s_no_output"))?,
-            s.get(&format!("{case}.rhs_per_s_no_output"))?
-                / p.get(&format!("scipy.{case}.rhs_per_s_no_output"))?,
+            "  {case_label}: the Rust and scipy references differ by {:.1e} rad",
             p.get(&format!("scipy.{case}.reference_diff"))?
         );
     }
