@@ -262,6 +262,21 @@ fn copy_limited(
     }
 }
 
+/// The names of the entries of `dir` (e.g. of an unpacked archive), sorted; empty if it does
+/// not exist. For error messages that say what an archive holds instead.
+pub(crate) fn entry_names(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = fs::read_dir(dir)
+        .map(|entries| {
+            entries
+                .filter_map(|e| e.ok())
+                .map(|e| e.file_name().to_string_lossy().into_owned())
+                .collect()
+        })
+        .unwrap_or_default();
+    names.sort();
+    names
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -72,8 +72,8 @@ impl Fmu {
         if !file.is_file() {
             return Err(ImportError::MissingBinary {
                 path: binary,
-                platforms: list_dir(&dir.path().join("binaries")),
-                files: list_dir(&dir.path().join("binaries").join(platform)),
+                platforms: archive::entry_names(&dir.path().join("binaries")),
+                files: archive::entry_names(&dir.path().join("binaries").join(platform)),
             });
         }
         let library = Library::load(&file, &binary)?;
@@ -265,20 +265,6 @@ fn declared_fmi_version(xml: &str) -> Option<&str> {
     let quote = value.chars().next().filter(|c| *c == '"' || *c == '\'')?;
     let value = &value[1..];
     Some(&value[..value.find(quote)?])
-}
-
-/// The names of the entries of `dir`, sorted; empty if it does not exist.
-fn list_dir(dir: &Path) -> Vec<String> {
-    let mut names: Vec<String> = fs::read_dir(dir)
-        .map(|entries| {
-            entries
-                .filter_map(|e| e.ok())
-                .map(|e| e.file_name().to_string_lossy().into_owned())
-                .collect()
-        })
-        .unwrap_or_default();
-    names.sort();
-    names
 }
 
 /// A `file://` URI for an absolute path, percent-encoding everything but unreserved characters

@@ -47,7 +47,10 @@ mod variables;
 
 pub use archive::ArchiveLimits;
 /// Safe unpacking and entry-name checks, shared with the SSP reader.
-pub(crate) use archive::{relative_path as archive_entry_path, unpack as unpack_archive};
+pub(crate) use archive::{
+    entry_names as archive_entry_names, relative_path as archive_entry_path,
+    unpack as unpack_archive,
+};
 pub use error::{ImportError, Result};
 pub use fmu::Fmu;
 pub use instance::{Instance, InstanceOptions, InstanceState, StatusKind};

@@ -10,7 +10,7 @@ use tempfile::TempDir;
 use super::error::{Result, SspError};
 use super::model::SystemStructure;
 use super::read::read_ssd;
-use crate::importer::{archive_entry_path, unpack_archive, ArchiveLimits};
+use crate::importer::{archive_entry_names, archive_entry_path, unpack_archive, ArchiveLimits};
 
 /// The name of the default SSD at the root of an `.ssp` archive.
 pub const SYSTEM_STRUCTURE: &str = "SystemStructure.ssd";
@@ -103,15 +103,7 @@ fn is_zip(path: &Path) -> Result<bool> {
 
 /// The sorted top-level entries of `dir`, comma-separated.
 fn list_dir(dir: &Path) -> String {
-    let mut names: Vec<String> = fs::read_dir(dir)
-        .map(|entries| {
-            entries
-                .filter_map(|e| e.ok())
-                .map(|e| e.file_name().to_string_lossy().into_owned())
-                .collect()
-        })
-        .unwrap_or_default();
-    names.sort();
+    let names = archive_entry_names(dir);
     if names.is_empty() {
         "none".to_owned()
     } else {
