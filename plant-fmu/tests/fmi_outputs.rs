@@ -59,7 +59,10 @@ fn compare(inst: &Inst, config: PlantConfig, steps: usize) -> Outputs {
         for (names, expected) in [
             (vec!["dq2", "q1"], vec![last.dq[1], last.q[0]]),
             (vec!["tau_f2", "q2"], vec![last.tau_f[1], last.q[1]]),
-            (vec!["q1", "tau_f1", "dq1"], vec![last.q[0], last.tau_f[0], last.dq[0]]),
+            (
+                vec!["q1", "tau_f1", "dq1"],
+                vec![last.q[0], last.tau_f[0], last.dq[0]],
+            ),
         ] {
             let (status, values) = inst.get_real(&names);
             assert_eq!(status, OK);
