@@ -1,11 +1,12 @@
 //! Integration of the plant over one communication interval with the input torque held
 //! constant.
 //!
-//! Static friction models (none, Coulomb + viscous, Stribeck) use the explicit DOP853 pair
-//! ([`super::dop853`]) on the state (q1, q2, q̇1, q̇2). The interval is cut into *segments* in
-//! which every joint keeps one mode ([`JointMode`]), so the right-hand side is smooth inside
-//! each segment and the high-order method keeps its order. A segment ends where an event
-//! function changes sign:
+//! Static friction models (none, Coulomb + viscous, Stribeck) use an explicit Runge-Kutta pair
+//! ([`PairStep`]: [`super::dopri5`] or [`super::dop853`], by `solver.method`) on the state
+//! (q1, q2, q̇1, q̇2). The interval is cut into *segments* in which every joint keeps one mode
+//! ([`JointMode`]), so the right-hand side is smooth inside each segment and the method keeps
+//! its order. One evaluation of the dynamics at a segment's start ([`Point`]) serves both the
+//! choice of modes and the first stage. A segment ends where an event function changes sign:
 //!
 //! - a sliding joint's velocity reaches zero (event function s q̇ᵢ);
 //! - a stuck joint's holding torque leaves its breakaway limits (event function: distance of λ
