@@ -3,7 +3,6 @@
 
 mod system_fixtures;
 
-use std::path::Path;
 use std::process::Command;
 
 use cosim::system::{run, Algorithm, RunOptions};
@@ -11,15 +10,6 @@ use system_fixtures::*;
 
 fn cosim() -> Command {
     Command::new(env!("CARGO_BIN_EXE_cosim"))
-}
-
-fn example(file: &str) -> Vec<u8> {
-    std::fs::read(
-        Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("../examples/two_arms")
-            .join(file),
-    )
-    .unwrap()
 }
 
 #[test]

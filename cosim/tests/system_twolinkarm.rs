@@ -315,15 +315,6 @@ fn an_algebraic_loop_through_the_arms_is_named_and_jacobi_runs_it() {
     assert!(jacobi.rows.iter().flatten().all(|v| v.is_finite()));
 }
 
-fn example(file: &str) -> Vec<u8> {
-    std::fs::read(
-        Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("../examples/two_arms")
-            .join(file),
-    )
-    .unwrap()
-}
-
 #[test]
 fn the_example_gives_identical_results_as_ssd_and_as_ssp() {
     let Some(fmu) = two_link_arm("the_example_gives_identical_results_as_ssd_and_as_ssp") else {

@@ -17,6 +17,16 @@ use cosim::ssp::SystemStructure;
 use cosim::system::{Algorithm, PlanOptions, SystemError, SystemPlan};
 use model_description::ModelDescription;
 
+/// The bytes of `file` of the `examples/two_arms` system.
+pub fn example(file: &str) -> Vec<u8> {
+    std::fs::read(
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../examples/two_arms")
+            .join(file),
+    )
+    .unwrap()
+}
+
 /// The namespaces of an SSD root element.
 pub const NAMESPACES: &str = concat!(
     r#"xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" "#,
