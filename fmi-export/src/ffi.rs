@@ -21,7 +21,7 @@ use std::any::Any;
 use std::ffi::{c_char, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::ptr;
-use std::sync::{Mutex, TryLockError};
+use std::sync::Arc;
 
 const OK: fmi2Status = fmi2Status_fmi2OK;
 const DISCARD: fmi2Status = fmi2Status_fmi2Discard;
@@ -48,36 +48,45 @@ fn call<M: Model>(
     body: impl FnOnce(&mut Instance<M>, &Logger) -> CallResult,
 ) -> fmi2Status {
     catch_unwind(AssertUnwindSafe(|| {
-        // A NULL, freed or foreign component has no logger to report to.
-        let Some(slot) = registry::get::<M>(c.addr()) else {
+        // A NULL, freed or foreign component has no logger to report to; a busy one is
+        // reported by the call that holds it.
+        let Ok(mut slot) = registry::acquire::<M>(c.addr()) else {
             return ERROR;
         };
-        let (status, records) = {
-            let mut guard = match slot.instance.try_lock() {
-                Ok(guard) => guard,
-                Err(TryLockError::Poisoned(poisoned)) => poisoned.into_inner(),
-                Err(TryLockError::WouldBlock) => {
-                    slot.logger.emit(&Record::error(format!(
-                        "{}: the instance is busy in another call (the functions of one \
-                         instance must not be called concurrently)",
-                        function.c_name()
-                    )));
-                    return ERROR;
-                }
-            };
-            let instance = &mut *guard;
-            if slot.logger.mask.enabled(Category::CALLS) {
+        let status = {
+            let Slot {
+                logger, instance, ..
+            } = &mut *slot;
+            if logger.mask.enabled(Category::CALLS) {
                 instance.log_call(format!("{}({})", function.c_name(), args()));
             }
-            let status = run(instance, &slot.logger, function, body);
-            (status, std::mem::take(&mut instance.records))
+            run(instance, logger, function, body)
         };
+        if slot.take_refusal() {
+            slot.instance.records.push(refusal_record());
+        }
+        if slot.instance.records.is_empty() {
+            return status;
+        }
+        let records = std::mem::take(&mut slot.instance.records);
+        let logger = Arc::clone(&slot.logger);
+        drop(slot);
         for record in &records {
-            slot.logger.emit(record);
+            logger.emit(record);
         }
         status
     }))
     .unwrap_or(FATAL)
+}
+
+/// The message of a call refused because it came while another call held the instance.
+fn refusal_record() -> Record {
+    Record::error(
+        "a call on this instance was refused with fmi2Error: it came while another call on \
+         the instance was still running (the functions of one instance must not be called \
+         concurrently)"
+            .to_owned(),
+    )
 }
 
 fn run<M: Model>(
@@ -143,30 +152,32 @@ fn wrong_state_message(function: Function, state: State) -> String {
 
 /// Checks an array argument of `n` elements: non-NULL (unless empty), aligned and of a
 /// size that fits the address space.
+#[inline]
 fn check_array<T>(ptr: *const T, n: usize, what: &str) -> CallResult {
-    if n == 0 {
+    let fits = n <= isize::MAX as usize / std::mem::size_of::<T>().max(1);
+    if n == 0 || (!ptr.is_null() && ptr.is_aligned() && fits) {
         return Ok(());
     }
-    if ptr.is_null() {
-        return Err(Failure::error(format!(
-            "{what} is NULL but {n} elements are expected"
-        )));
-    }
-    if !ptr.is_aligned() {
-        return Err(Failure::error(format!(
-            "{what} is not aligned for its element type"
-        )));
-    }
-    if n > isize::MAX as usize / std::mem::size_of::<T>().max(1) {
-        return Err(Failure::error(format!("{what} cannot hold {n} elements")));
-    }
-    Ok(())
+    Err(array_failure(ptr, n, what))
+}
+
+#[cold]
+#[inline(never)]
+fn array_failure<T>(ptr: *const T, n: usize, what: &str) -> Failure {
+    Failure::error(if ptr.is_null() {
+        format!("{what} is NULL but {n} elements are expected")
+    } else if !ptr.is_aligned() {
+        format!("{what} is not aligned for its element type")
+    } else {
+        format!("{what} cannot hold {n} elements")
+    })
 }
 
 /// `ptr[..n]` as a slice, after [`check_array`].
 ///
 /// # Safety
 /// If `n > 0`, `ptr` must point to `n` initialized elements valid for the call's duration.
+#[inline]
 unsafe fn input<'a, T>(ptr: *const T, n: usize, what: &str) -> CallResult<&'a [T]> {
     check_array(ptr, n, what)?;
     if n == 0 {
@@ -181,6 +192,7 @@ unsafe fn input<'a, T>(ptr: *const T, n: usize, what: &str) -> CallResult<&'a [T
 /// # Safety
 /// If `n > 0`, `ptr` must point to `n` writable elements not otherwise accessed during the
 /// call.
+#[inline]
 unsafe fn output<'a, T>(ptr: *mut T, n: usize, what: &str) -> CallResult<&'a mut [T]> {
     check_array(ptr, n, what)?;
     if n == 0 {
@@ -393,11 +405,17 @@ unsafe fn instantiate<M: Model>(
         Ok(model) => model,
         Err(message) => return fail(message),
     };
-    let handle = registry::insert(Slot {
-        logger,
-        instance: Mutex::new(Instance::new(model)),
-    });
-    ptr::without_provenance_mut(handle)
+    match registry::insert(Slot::new(logger, Instance::new(model))) {
+        Ok(handle) => ptr::without_provenance_mut(handle),
+        Err(slot) => {
+            slot.logger.emit(&Record::error(format!(
+                "fmi2Instantiate: {} instances of this FMU are live already (the most \
+                 one process can hold); free some first",
+                registry::CAPACITY
+            )));
+            ptr::null_mut()
+        }
+    }
 }
 
 /// `fmi2FreeInstance`: releases the instance and its FMU states; NULL or unknown components
@@ -407,7 +425,11 @@ unsafe fn instantiate<M: Model>(
 /// Always safe to call; marked unsafe for the FMI function type.
 pub unsafe fn fmi2FreeInstance<M: Model>(c: fmi2Component) {
     let _ = catch_unwind(AssertUnwindSafe(|| {
-        if let Some(slot) = registry::remove::<M>(c.addr()) {
+        if let Ok(guard) = registry::acquire::<M>(c.addr()) {
+            if guard.take_refusal() {
+                guard.logger.emit(&refusal_record());
+            }
+            let slot = guard.free();
             slot.logger.emit(&Record::info(
                 Category::CALLS,
                 "fmi2FreeInstance()".to_owned(),
@@ -1055,105 +1077,18 @@ pub unsafe fn fmi2GetStringStatus<M: Model>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::snapshot::{Reader, Writer};
-    use crate::variables::{Access, InitialDependency, Table, VariableSpec};
-
-    /// A one-input, one-output model: y = u + k, k a parameter.
-    struct Echo;
-
-    static TABLE: [VariableSpec<f64, f64>; 3] = [
-        VariableSpec {
-            name: "u",
-            description: "input",
-            unit: None,
-            access: Access::Input(0),
-        },
-        VariableSpec {
-            name: "y",
-            description: "output",
-            unit: None,
-            access: Access::Output {
-                get: |y: &f64| *y,
-                feedthrough: true,
-                initial: InitialDependency::Everything,
-            },
-        },
-        VariableSpec {
-            name: "k",
-            description: "offset",
-            unit: None,
-            access: Access::Real {
-                get: |k: &f64| *k,
-                set: |k: &mut f64, v| *k = v,
-            },
-        },
-    ];
-
-    impl Model for Echo {
-        type Params = f64;
-        type Outputs = f64;
-        type Dynamic = ();
-        const MODEL_IDENTIFIER: &'static str = "Echo";
-        const SNAPSHOT_MAGIC: [u8; 8] = *b"ECHOSTAT";
-        const NO_DIRECTIONAL_DERIVATIVE: &'static str = "no";
-        const NO_INPUT_DERIVATIVES: &'static str = "no";
-        fn variables() -> &'static Table<f64, f64> {
-            &TABLE
-        }
-        fn model_description() -> model_description::ModelDescription {
-            model_description::ModelDescription::new("Echo", Self::guid())
-        }
-        fn guid() -> &'static str {
-            "{echo}"
-        }
-        fn instantiate(_: Option<&str>) -> Result<Self, String> {
-            Ok(Self)
-        }
-        fn default_params(&self) -> f64 {
-            1.0
-        }
-        fn initialize(&mut self, _: &f64) -> Result<(), String> {
-            Ok(())
-        }
-        fn parameters_changed(&mut self) {}
-        fn reset(&mut self) {}
-        fn outputs(&mut self, k: &f64, _: f64, u: &[f64], _: bool) -> CallResult<f64> {
-            Ok(u[0] + k)
-        }
-        fn do_step(&mut self, _: f64, _: f64, _: &[f64], _: &mut Vec<Record>) -> CallResult {
-            Ok(())
-        }
-        fn save(&self) -> Option<()> {
-            Some(())
-        }
-        fn restore(&mut self, _: &f64, _: Option<&()>) -> Result<(), String> {
-            Ok(())
-        }
-        fn check_restorable(&self, _: &f64, _: Option<&()>) -> Result<(), String> {
-            Ok(())
-        }
-        fn write_dynamic(_: &(), _: &mut Writer) {}
-        fn read_dynamic(_: &mut Reader<'_>) -> Result<(), String> {
-            Ok(())
-        }
-    }
+    use crate::test_model::Echo;
 
     fn instance_without_logger() -> fmi2Component {
-        let handle = registry::insert(Slot {
-            logger: Logger::new(None, ptr::null_mut(), c"unit", false, &[]),
-            instance: Mutex::new(Instance::new(Echo)),
-        });
+        let logger = Logger::new(None, ptr::null_mut(), c"unit", false, &[]);
+        let handle = registry::insert(Slot::new(logger, Instance::new(Echo::<0>)))
+            .unwrap_or_else(|_| panic!("registry full"));
         ptr::without_provenance_mut(handle)
     }
 
     fn state_of(c: fmi2Component) -> State {
-        let slot = registry::get::<Echo>(c.addr()).expect("registered");
-        let state = slot
-            .instance
-            .lock()
-            .unwrap_or_else(|p| p.into_inner())
-            .state();
-        state
+        let slot = registry::acquire::<Echo>(c.addr()).expect("registered");
+        slot.instance.state()
     }
 
     #[test]
@@ -1170,7 +1105,10 @@ mod tests {
         assert_eq!(state_of(c), State::Fatal);
         // SAFETY: a registered handle, freed once.
         unsafe { fmi2FreeInstance::<Echo>(c) };
-        assert!(registry::get::<Echo>(c.addr()).is_none());
+        assert_eq!(
+            registry::acquire::<Echo>(c.addr()).err(),
+            Some(registry::Refused::Unknown)
+        );
     }
 
     #[test]

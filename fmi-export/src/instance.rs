@@ -145,27 +145,36 @@ impl<M: Model> Instance<M> {
 
     /// The variable `vr`, which must be of base type `want` (`None`: String, which no
     /// variable is).
+    #[inline]
     fn lookup(
         vr: u32,
         want: Option<BaseType>,
     ) -> CallResult<&'static VariableSpec<M::Params, M::Outputs>> {
-        let table = M::variables();
-        let spec = variables::by_vr(table, vr).ok_or_else(|| {
-            Failure::error(format!(
-                "unknown value reference {vr} (the model has 0..{})",
-                table.len() - 1
-            ))
-        })?;
-        let have = spec.base_type();
-        if Some(have) != want {
-            return Err(Failure::error(format!(
-                "value reference {vr} ({}) is a {} variable, not {}",
-                spec.name,
-                have.name(),
-                want.map_or("String", BaseType::name)
-            )));
+        match variables::by_vr(M::variables(), vr) {
+            Some(spec) if Some(spec.base_type()) == want => Ok(spec),
+            found => Err(Self::lookup_failure(vr, want, found)),
         }
-        Ok(spec)
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn lookup_failure(
+        vr: u32,
+        want: Option<BaseType>,
+        found: Option<&VariableSpec<M::Params, M::Outputs>>,
+    ) -> Failure {
+        let Some(spec) = found else {
+            return Failure::error(format!(
+                "unknown value reference {vr} (the model has 0..{})",
+                M::variables().len() - 1
+            ));
+        };
+        Failure::error(format!(
+            "value reference {vr} ({}) is a {} variable, not {}",
+            spec.name,
+            spec.base_type().name(),
+            want.map_or("String", BaseType::name)
+        ))
     }
 
     /// Reads the variables `vrs`, which must all be of base type `want`, calling `put` with

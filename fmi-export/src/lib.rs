@@ -9,7 +9,8 @@
 //! What the framework does for every model:
 //! - [`machine`]: the FMI 2.0 state machine, checked before every call;
 //! - a registry of instances by opaque handle (NULL, freed or foreign components are
-//!   recognised), one mutex per instance, concurrent calls on one instance refused;
+//!   recognised) in a fixed static table, one atomic word per instance, concurrent calls on
+//!   one instance refused (and logged);
 //! - [`logging`]: messages through the importer's variadic logger, always with format `"%s"`,
 //!   honouring `fmi2SetDebugLogging` and the declared categories, emitted after the instance
 //!   is unlocked;
@@ -31,6 +32,8 @@ pub mod machine;
 mod model;
 mod registry;
 pub mod snapshot;
+#[cfg(test)]
+mod test_model;
 pub mod variables;
 
 pub use failure::{CallResult, Failure, Severity};

@@ -124,6 +124,7 @@ impl CategoryMask {
     }
 
     /// Whether `category` is passed to the logger.
+    #[inline]
     pub fn enabled(&self, category: Category) -> bool {
         self.0.load(Ordering::Relaxed) & category.bit() != 0
     }

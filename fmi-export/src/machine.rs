@@ -187,6 +187,7 @@ impl Function {
 
     /// The states in which the standard allows the call (the fatal state allows nothing;
     /// `fmi2FreeInstance` is accepted there anyway so that the memory can be released).
+    #[inline]
     pub fn allowed_states(self) -> &'static [State] {
         use State::*;
         const ANY_LIVE: &[State] = &[
@@ -232,6 +233,7 @@ impl Function {
     }
 
     /// Whether the call is allowed in `state`.
+    #[inline]
     pub fn allowed_in(self, state: State) -> bool {
         self.allowed_states().contains(&state)
     }
