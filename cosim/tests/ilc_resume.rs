@@ -20,9 +20,13 @@ fn fmu() -> Option<PathBuf> {
     }
 }
 
+/// `cosim ilc` writing to `out`. Its temporary files (the unpacked FMU) go next to `out`, so
+/// that the test's directory removes what a killed run leaves.
 fn ilc(fmu: &Path, out: &Path, memory: Option<&Path>) -> Command {
+    let tmp = out.parent().expect("out is inside the test directory");
     let mut cmd = Command::new(env!("CARGO_BIN_EXE_cosim"));
-    cmd.args(["ilc", "--friction", "stribeck", "--trials", TRIALS, "--fmu"])
+    cmd.env("TMPDIR", tmp)
+        .args(["ilc", "--friction", "stribeck", "--trials", TRIALS, "--fmu"])
         .arg(fmu)
         .arg("--out")
         .arg(out)
