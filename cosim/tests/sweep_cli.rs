@@ -194,6 +194,14 @@ fn bad_specifications_name_the_problem() {
         (vec!["--shard", "3/2"], vec!["--shard", "3/2"]),
         (vec!["--jobs", "0"], vec!["--jobs", "0"]),
         (vec!["--step", "0.0007"], vec!["--step 0.0007"]),
+        (
+            vec!["--law", "pid"],
+            vec!["--law pid", "unknown learning law `pid` (known: pd, p, d"],
+        ),
+        (
+            vec!["--law-param", "gamma=0.5"],
+            vec!["`pd` has no parameter `gamma` (it takes: none)"],
+        ),
     ] {
         let mut full = vec!["sweep", "--fmu", fmu, "--trials", "1", "--out", out];
         full.extend(args.iter().copied());

@@ -1,12 +1,14 @@
 //! `cosim::sweep` on the plant FMU: the results of a Monte Carlo sweep are bitwise the same
 //! on 1 and 2 workers, each set equals the same ILC experiment set up by hand (so the
 //! parameters, plant and controller alike, really reach the experiment), and a set the plant
-//! rejects becomes a failed row while the others run. Needs TwoLinkArm.fmu (`ILCOSIM_FMU` or
+//! rejects becomes a failed row while the others run. A law registered in [`Laws`] runs
+//! with its `--law-param`s, and unknown laws or parameters are refused by name. Needs
+//! TwoLinkArm.fmu (`ILCOSIM_FMU` or
 //! `target/fmu/TwoLinkArm.fmu`); each test is skipped with a printed reason without it.
 
-use controller::{IlcSettings, LawKind, PaperTrajectory};
+use controller::{IlcSettings, LearningLaw, PaperTrajectory, Trajectory, TrialMemory, TrialRecord};
 use cosim::importer::Fmu;
-use cosim::master::{arm_experiment, ArmIlcConfig, Friction, Restart};
+use cosim::master::{arm_experiment, ArmIlcConfig, Friction, LawError, Laws, Restart};
 use cosim::sweep::{
     run_sweep, Design, ParamSpec, SetOutcome, Shard, SweepPlan, SweepRow, SweepRun,
 };
@@ -35,7 +37,8 @@ fn fmu(test: &str) -> Option<Fmu> {
 fn run(trials: u64) -> SweepRun {
     SweepRun {
         friction: Friction::Stribeck,
-        law: LawKind::Pd,
+        law: "pd".into(),
+        law_params: Default::default(),
         trials,
         step: 1e-3,
         converged_ratio: 0.002,
@@ -77,9 +80,9 @@ fn results_are_bitwise_the_same_on_one_and_two_workers() {
         samples: 4,
         seed: 11,
     };
-    let plan = SweepPlan::new(&fmu, &run(3), &specs(&PARAMS), design).unwrap();
-    let one = run_sweep(&fmu, &plan, Shard::ALL, 1, &|_| ()).unwrap();
-    let two = run_sweep(&fmu, &plan, Shard::ALL, 2, &|_| ()).unwrap();
+    let plan = SweepPlan::new(&fmu, &run(3), &specs(&PARAMS), design, &Laws::builtin()).unwrap();
+    let one = run_sweep(&fmu, &plan, &Laws::builtin(), Shard::ALL, 1, &|_| ()).unwrap();
+    let two = run_sweep(&fmu, &plan, &Laws::builtin(), Shard::ALL, 2, &|_| ()).unwrap();
     assert_eq!(one.len(), 4);
     assert_eq!(bits(&one), bits(&two));
     // The sets differ (otherwise the comparison would prove little): the learned
@@ -100,10 +103,17 @@ fn every_set_equals_the_experiment_set_up_by_hand() {
         samples: 3,
         seed: 5,
     };
-    let plan = SweepPlan::new(&fmu, &run(trials), &specs(&PARAMS), design).unwrap();
+    let plan = SweepPlan::new(
+        &fmu,
+        &run(trials),
+        &specs(&PARAMS),
+        design,
+        &Laws::builtin(),
+    )
+    .unwrap();
     // Relative ranges are taken around the FMU's start value (the paper's α0 = 2.5).
     let alpha0 = 2.5;
-    for outcome in run_sweep(&fmu, &plan, Shard::ALL, 2, &|_| ()).unwrap() {
+    for outcome in run_sweep(&fmu, &plan, &Laws::builtin(), Shard::ALL, 2, &|_| ()).unwrap() {
         let v = &outcome.values;
         assert!((0.7 * alpha0..1.3 * alpha0).contains(&v[0]), "{v:?}");
         assert!(
@@ -147,8 +157,15 @@ fn a_set_the_plant_rejects_is_a_failed_row_and_the_others_run() {
     let Some(fmu) = fmu("a_set_the_plant_rejects_is_a_failed_row_and_the_others_run") else {
         return;
     };
-    let plan = SweepPlan::new(&fmu, &run(2), &specs(&["m1=-1,6"]), Design::Grid).unwrap();
-    let outcomes = run_sweep(&fmu, &plan, Shard::ALL, 2, &|_| ()).unwrap();
+    let plan = SweepPlan::new(
+        &fmu,
+        &run(2),
+        &specs(&["m1=-1,6"]),
+        Design::Grid,
+        &Laws::builtin(),
+    )
+    .unwrap();
+    let outcomes = run_sweep(&fmu, &plan, &Laws::builtin(), Shard::ALL, 2, &|_| ()).unwrap();
     let rows: Vec<SweepRow> = outcomes.iter().map(|o| SweepRow::new(o, 0.002)).collect();
     let failure = &rows[0].failure;
     assert!(
@@ -162,4 +179,91 @@ fn a_set_the_plant_rejects_is_a_failed_row_and_the_others_run() {
     let first = rows[1].error_l1_first.unwrap();
     assert!((0.24..0.28).contains(&first), "{first}");
     assert!(rows[1].reduction.unwrap() < 1.0);
+}
+
+/// The paper's PD law with its learning gain scaled by the parameter `scale`, under its own
+/// name: what a user registers.
+struct Scaled(Box<dyn LearningLaw>);
+
+impl LearningLaw for Scaled {
+    fn name(&self) -> &str {
+        "scaled"
+    }
+    fn update(
+        &self,
+        memory: &mut TrialMemory,
+        record: &TrialRecord,
+        trajectory: &dyn Trajectory,
+    ) -> controller::Result<()> {
+        self.0.update(memory, record, trajectory)
+    }
+}
+
+fn scaled_laws() -> Laws {
+    Laws::builtin().register("scaled", |spec| {
+        spec.accept_only(&["scale"])?;
+        let scale = spec.param("scale")?;
+        let mut settings = spec.settings.clone();
+        settings.learning_gain.iter_mut().for_each(|l| *l *= scale);
+        let law = settings.arimoto_law(spec.step).map_err(LawError::from)?;
+        Ok(Box::new(Scaled(Box::new(law))))
+    })
+}
+
+#[test]
+fn a_registered_law_runs_with_its_parameters() {
+    let Some(fmu) = fmu("a_registered_law_runs_with_its_parameters") else {
+        return;
+    };
+    let laws = scaled_laws();
+    let scaled = SweepRun {
+        law: "scaled".into(),
+        law_params: [("scale".to_owned(), 0.5)].into(),
+        ..run(3)
+    };
+    let friction = specs(&["joint1.alpha0=2,3"]);
+    let plan = SweepPlan::new(&fmu, &scaled, &friction, Design::Grid, &laws).unwrap();
+    assert_eq!(plan.spec().law, "scaled");
+    assert_eq!(plan.spec().law_params.get("scale"), Some(&0.5));
+    let with_law = run_sweep(&fmu, &plan, &laws, Shard::ALL, 2, &|_| ()).unwrap();
+    // The same sets with the built-in pd law and the learning gain halved by hand.
+    let halved = specs(&["joint1.alpha0=2,3", "ilc.learning_gain=3"]);
+    let plan = SweepPlan::new(&fmu, &run(3), &halved, Design::Grid, &laws).unwrap();
+    let by_hand = run_sweep(&fmu, &plan, &laws, Shard::ALL, 1, &|_| ()).unwrap();
+    let errors = |o: &[SetOutcome]| bits(o).into_iter().map(|(_, _, e)| e).collect::<Vec<_>>();
+    assert_eq!(errors(&with_law), errors(&by_hand));
+    // ... and they differ from the paper's gain, so the parameter did reach the law.
+    let plan = SweepPlan::new(&fmu, &run(3), &friction, Design::Grid, &laws).unwrap();
+    let paper = run_sweep(&fmu, &plan, &laws, Shard::ALL, 2, &|_| ()).unwrap();
+    assert_ne!(errors(&with_law)[0][1], errors(&paper)[0][1]);
+}
+
+#[test]
+fn unknown_laws_and_law_parameters_are_refused_by_name() {
+    let Some(fmu) = fmu("unknown_laws_and_law_parameters_are_refused_by_name") else {
+        return;
+    };
+    let laws = scaled_laws();
+    let refusal = |law: &str, params: &[(&str, f64)]| {
+        let run = SweepRun {
+            law: law.into(),
+            law_params: params.iter().map(|&(n, v)| (n.to_owned(), v)).collect(),
+            ..run(1)
+        };
+        match SweepPlan::new(&fmu, &run, &specs(&["m1=6"]), Design::Grid, &laws) {
+            Ok(_) => panic!("{law} {params:?} was accepted"),
+            Err(e) => e.to_string(),
+        }
+    };
+    let e = refusal("pid", &[]);
+    assert!(
+        e.contains("--law pid") && e.contains("known: pd, p, d, current-iteration, scaled"),
+        "{e}"
+    );
+    let e = refusal("scaled", &[("gamma", 1.0)]);
+    assert!(e.contains("no parameter `gamma` (it takes: scale)"), "{e}");
+    let e = refusal("scaled", &[]);
+    assert!(e.contains("needs --law-param scale=VALUE"), "{e}");
+    let e = refusal("pd", &[("scale", 1.0)]);
+    assert!(e.contains("`pd` has no parameter `scale`"), "{e}");
 }

@@ -52,13 +52,14 @@ pub enum Outcome {
     Interrupted,
 }
 
-/// Runs the parsed command; `cosim ilc --law NAME` looks NAME up in `laws`.
+/// Runs the parsed command; `cosim ilc --law NAME` and `cosim sweep --law NAME` look NAME up
+/// in `laws`.
 pub fn run(cli: Cli, laws: &Laws) -> anyhow::Result<Outcome> {
     match cli.command {
         Command::Inspect(args) => inspect::run(&args).map(|()| Outcome::Done),
         Command::Simulate(args) => simulate::run(&args).map(|()| Outcome::Done),
         Command::Ilc(args) => ilc::run(&args, laws),
-        Command::Sweep(args) => sweep::run(&args).map(|()| Outcome::Done),
+        Command::Sweep(args) => sweep::run(&args, laws).map(|()| Outcome::Done),
         Command::SweepMerge(args) => sweep::merge(&args).map(|()| Outcome::Done),
         Command::Run(args) => run::run(&args).map(|()| Outcome::Done),
     }

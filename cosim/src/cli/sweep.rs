@@ -2,12 +2,11 @@
 //! seeded Monte Carlo) in parallel, optionally one shard of the sets, and the joining of
 //! shards. The logic is in [`cosim::sweep`]; this is the command-line glue.
 
-use super::values::{at_least_one, positive};
+use super::values::{at_least_one, law_param, positive};
 use anyhow::Context;
 use clap::Args;
-use controller::LawKind;
 use cosim::importer::Fmu;
-use cosim::master::Friction;
+use cosim::master::{Friction, Laws};
 use cosim::sweep::{
     merge_shards, run_sweep, write_results, Design, Manifest, ParamSpec, Shard, SweepPlan,
     SweepRow, SweepRun, SweepSummary,
@@ -43,10 +42,13 @@ pub struct SweepArgs {
     /// Trials per parameter set.
     #[arg(long, value_name = "N", default_value = "100", value_parser = at_least_one)]
     trials: u64,
-    /// Learning law: pd (the paper's), p, d or current-iteration.
-    #[arg(long, value_name = "LAW", default_value = "pd",
-          value_parser = |s: &str| s.parse::<LawKind>().map_err(|e| e.to_string()))]
-    law: LawKind,
+    /// Learning law: pd (the paper's), p, d, current-iteration, or a law the binary
+    /// registered (see `cosim::master::laws`).
+    #[arg(long, value_name = "LAW", default_value = "pd")]
+    law: String,
+    /// A numeric parameter of the learning law (repeatable; the built-in laws take none).
+    #[arg(long = "law-param", value_name = "NAME=VALUE", value_parser = law_param)]
+    law_params: Vec<(String, f64)>,
     /// Communication step h [s].
     #[arg(long, value_name = "H", default_value = "0.001", value_parser = positive)]
     step: f64,
@@ -95,8 +97,8 @@ fn progress(sets: u64) -> ProgressBar {
     bar
 }
 
-/// Runs `cosim sweep`.
-pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
+/// Runs `cosim sweep` with the law `--law` from `laws`.
+pub fn run(args: &SweepArgs, laws: &Laws) -> anyhow::Result<()> {
     let started = Instant::now();
     let fmu =
         Fmu::open(&args.fmu).with_context(|| format!("cannot open FMU {}", args.fmu.display()))?;
@@ -109,12 +111,13 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     };
     let run = SweepRun {
         friction: args.friction,
-        law: args.law,
+        law: args.law.clone(),
+        law_params: args.law_params.iter().cloned().collect(),
         trials: args.trials,
         step: args.step,
         converged_ratio: args.converged_ratio,
     };
-    let plan = SweepPlan::new(&fmu, &run, &args.params, design)?;
+    let plan = SweepPlan::new(&fmu, &run, &args.params, design, laws)?;
     let shard = args.shard.unwrap_or(Shard::ALL);
     let jobs = match args.jobs {
         Some(j) => usize::try_from(j).context("--jobs is too large")?,
@@ -128,7 +131,7 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     );
     let bar = progress(count);
     let running = Instant::now();
-    let outcomes = run_sweep(&fmu, &plan, shard, jobs, &|_| bar.inc(1))?;
+    let outcomes = run_sweep(&fmu, &plan, laws, shard, jobs, &|_| bar.inc(1))?;
     let seconds = running.elapsed().as_secs_f64();
     bar.finish_and_clear();
     // One line for users sizing batch jobs (and for `cargo xtask bench`, which reads it).

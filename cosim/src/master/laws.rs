@@ -1,5 +1,5 @@
-//! The registry of learning laws that `cosim ilc --law NAME` selects from: the extension point
-//! for user-written laws.
+//! The registry of learning laws that `cosim ilc --law NAME` and `cosim sweep --law NAME`
+//! select from: the extension point for user-written laws.
 //!
 //! A [`Laws`] maps law names to factories. Each factory builds a `Box<dyn LearningLaw>` from
 //! a [`LawSpec`]: the run's controller settings (L, Λ, Kp, Kv, Q-filter cutoff), the

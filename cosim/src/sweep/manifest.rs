@@ -6,6 +6,7 @@ use super::shard::Shard;
 use super::spec::SweepError;
 use controller::atomic::write_atomically;
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// File name of the manifest in a results directory.
@@ -24,6 +25,10 @@ pub struct SweepSpec {
     pub friction: String,
     /// Learning law name.
     pub law: String,
+    /// The law's parameters (`--law-param`); absent from the JSON when there are none, so
+    /// the specs (and hashes) of sweeps without law parameters are as before.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub law_params: BTreeMap<String, f64>,
     /// Identifier of the reference trajectory.
     pub trajectory: String,
     /// Trials per set.
@@ -121,6 +126,7 @@ mod tests {
             guid: "{1}".into(),
             friction: "stribeck".into(),
             law: "pd".into(),
+            law_params: BTreeMap::new(),
             trajectory: "paper".into(),
             trials: 10,
             step: 1e-3,

@@ -7,9 +7,10 @@ use super::shard::Shard;
 use super::spec::{ParamSpec, SweepError};
 use super::target::Target;
 use crate::importer::Fmu;
-use crate::master::{arm_experiment, ArmIlcConfig, Friction, Restart};
-use controller::{grid_steps, IlcSettings, LawKind, PaperTrajectory, Trajectory};
+use crate::master::{arm_experiment_with_law, ArmIlcConfig, Friction, LawSpec, Laws, Restart};
+use controller::{grid_steps, IlcSettings, PaperTrajectory, Trajectory};
 use rayon::prelude::*;
+use std::collections::BTreeMap;
 use std::convert::Infallible;
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
@@ -19,8 +20,11 @@ use std::sync::Arc;
 pub struct SweepRun {
     /// Friction model of the plant.
     pub friction: Friction,
-    /// Learning law (the paper's gains unless swept).
-    pub law: LawKind,
+    /// Learning law: a name registered in the [`Laws`] the sweep runs with (the paper's
+    /// gains unless swept).
+    pub law: String,
+    /// The law's numeric parameters (`--law-param NAME=VALUE`).
+    pub law_params: BTreeMap<String, f64>,
     /// Trials per set (≥ 1).
     pub trials: u64,
     /// Communication step h \[s\].
@@ -41,14 +45,16 @@ pub struct SweepPlan {
 
 impl SweepPlan {
     /// Resolves `params` for `design` on `fmu` (paper trajectory, paper gains and the law
-    /// of `run`). Errors name the parameter or option: an unknown or non-Real parameter, a
-    /// form that does not fit the design, a parameter given twice, an empty design, or a
-    /// step that does not divide the trajectory.
+    /// of `run`, looked up in `laws`). Errors name the parameter or option: an unknown or
+    /// non-Real parameter, a form that does not fit the design, a parameter given twice, an
+    /// empty design, a step that does not divide the trajectory, or a law that `laws` cannot
+    /// build with these settings.
     pub fn new(
         fmu: &Fmu,
         run: &SweepRun,
         params: &[ParamSpec],
         design: Design,
+        laws: &Laws,
     ) -> Result<Self, SweepError> {
         let option = |option: String, reason: String| SweepError::Option { option, reason };
         if run.trials == 0 {
@@ -66,7 +72,8 @@ impl SweepPlan {
         let trajectory: Arc<dyn Trajectory> = Arc::new(PaperTrajectory::new());
         grid_steps(trajectory.duration(), run.step)
             .map_err(|e| option(format!("--step {}", run.step), e.to_string()))?;
-        let defaults = base_settings(run.law);
+        let defaults = base_settings(run);
+        build_law(laws, run, &defaults).map_err(|e| option(format!("--law {}", run.law), e))?;
         let mut targets = Vec::with_capacity(params.len());
         let mut swept = Vec::with_capacity(params.len());
         for (i, spec) in params.iter().enumerate() {
@@ -86,7 +93,8 @@ impl SweepPlan {
             model: description.model_name.clone(),
             guid: description.guid.clone(),
             friction: run.friction.name().into(),
-            law: run.law.name().into(),
+            law: run.law.clone(),
+            law_params: run.law_params.clone(),
             trajectory: trajectory.id(),
             trials: run.trials,
             step: run.step,
@@ -120,7 +128,7 @@ impl SweepPlan {
 
     /// The experiment of a set with these parameter `values`.
     fn config(&self, values: &[f64]) -> ArmIlcConfig {
-        let mut settings = base_settings(self.run.law);
+        let mut settings = base_settings(&self.run);
         let mut parameters = Vec::new();
         for (target, &value) in self.targets.iter().zip(values) {
             target.apply(value, &mut settings, &mut parameters);
@@ -134,13 +142,14 @@ impl SweepPlan {
         }
     }
 
-    /// Runs set `index` on a fresh instance of `fmu` named `set<index>`: all trials, or
-    /// until set-up or a trial fails (recorded in the outcome, not returned as an error).
-    pub fn run_set(&self, fmu: &Fmu, index: u64) -> SetOutcome {
+    /// Runs set `index` on a fresh instance of `fmu` named `set<index>`, with the law built
+    /// from `laws`: all trials, or until set-up or a trial fails (recorded in the outcome,
+    /// not returned as an error).
+    pub fn run_set(&self, fmu: &Fmu, laws: &Laws, index: u64) -> SetOutcome {
         let values = self.values(index);
         let mut error_l1 = Vec::with_capacity(self.spec.trials as usize);
         let failure = self
-            .try_run_set(fmu, index, &values, &mut error_l1)
+            .try_run_set(fmu, laws, index, &values, &mut error_l1)
             .err()
             .map(|e| format!("{e:#}").replace(['\n', '\r'], " "));
         SetOutcome {
@@ -155,13 +164,16 @@ impl SweepPlan {
     fn try_run_set(
         &self,
         fmu: &Fmu,
+        laws: &Laws,
         index: u64,
         values: &[f64],
         error_l1: &mut Vec<f64>,
     ) -> anyhow::Result<()> {
         let config = self.config(values);
+        let law = build_law(laws, &self.run, &config.settings).map_err(anyhow::Error::msg)?;
         let name = format!("set{index}");
-        let mut experiment = arm_experiment(fmu, &name, self.trajectory.clone(), &config, None)?;
+        let trajectory = self.trajectory.clone();
+        let mut experiment = arm_experiment_with_law(fmu, &name, trajectory, &config, law, None)?;
         let never = AtomicBool::new(false);
         experiment.run(self.spec.trials, &never, |outcome| {
             error_l1.push(outcome.metrics.error_l1);
@@ -171,20 +183,42 @@ impl SweepPlan {
     }
 }
 
-/// The paper's controller settings with learning law `law`.
-fn base_settings(law: LawKind) -> IlcSettings {
-    IlcSettings {
-        law,
-        ..IlcSettings::paper()
+/// The paper's controller settings, with the law parameters of `run` recorded as
+/// `law.NAME` (as `cosim ilc` records them).
+fn base_settings(run: &SweepRun) -> IlcSettings {
+    let mut settings = IlcSettings::paper();
+    for (name, value) in &run.law_params {
+        settings
+            .extra
+            .insert(format!("law.{name}"), value.to_string());
     }
+    settings
+}
+
+/// The law of `run` built from `laws` for `settings` (a set's, after its swept controller
+/// parameters are applied).
+fn build_law(
+    laws: &Laws,
+    run: &SweepRun,
+    settings: &IlcSettings,
+) -> Result<Box<dyn controller::LearningLaw>, String> {
+    laws.build(&LawSpec {
+        name: &run.law,
+        settings,
+        step: run.step,
+        params: &run.law_params,
+    })
+    .map_err(|e| e.to_string())
 }
 
 /// Runs the sets of `shard` of `plan` on `jobs` worker threads (each set on its own
-/// instance of `fmu`), calling `done` after each set (from the worker that ran it). Returns
-/// the outcomes ordered by set index; they do not depend on `jobs`.
+/// instance of `fmu`, its law built from `laws`), calling `done` after each set (from the
+/// worker that ran it). Returns the outcomes ordered by set index; they do not depend on
+/// `jobs`.
 pub fn run_sweep(
     fmu: &Fmu,
     plan: &SweepPlan,
+    laws: &Laws,
     shard: Shard,
     jobs: usize,
     done: &(dyn Fn(&SetOutcome) + Sync),
@@ -209,7 +243,7 @@ pub fn run_sweep(
             .par_iter()
             .with_max_len(1)
             .map(|&i| {
-                let outcome = plan.run_set(fmu, i);
+                let outcome = plan.run_set(fmu, laws, i);
                 done(&outcome);
                 outcome
             })
