@@ -178,48 +178,34 @@ impl<M: Model> Instance<M> {
     }
 
     /// Reads the variables `vrs`, which must all be of base type `want`, calling `put` with
-    /// each position and value.
+    /// each position and value. Every reference is checked before any value is read, and the
+    /// model's outputs are evaluated at most once: with the direct-feedthrough ones only if
+    /// one of those is asked for.
     fn get_values(
         &mut self,
         want: BaseType,
         vrs: &[u32],
         mut put: impl FnMut(usize, Value),
     ) -> CallResult {
-        let mut outputs = None;
-        let mut feedthrough = None;
+        let mut outputs_wanted: Option<bool> = None;
+        for &vr in vrs {
+            if let Access::Output { feedthrough, .. } = Self::lookup(vr, Some(want))?.access {
+                outputs_wanted = Some(outputs_wanted == Some(true) || feedthrough);
+            }
+        }
+        let outputs = outputs_wanted
+            .map(|feedthrough| {
+                let (config, time, inputs) = (&self.config, self.time, &self.inputs);
+                self.model.outputs(config, time, inputs, feedthrough)
+            })
+            .transpose()?;
+        let table = M::variables();
         for (i, &vr) in vrs.iter().enumerate() {
-            let spec = Self::lookup(vr, Some(want))?;
-            let value = match spec.access {
-                Access::Input(j) => Value::Real(self.inputs[j]),
-                Access::Output { get, .. } => {
-                    let o = match &outputs {
-                        Some(o) => o,
-                        None => {
-                            // Whether any requested output has direct feedthrough (else the
-                            // model may skip evaluating those).
-                            let needed = *feedthrough.get_or_insert_with(|| {
-                                vrs.iter().any(|&vr| {
-                                    variables::by_vr(M::variables(), vr).is_some_and(|s| {
-                                        matches!(
-                                            s.access,
-                                            Access::Output {
-                                                feedthrough: true,
-                                                ..
-                                            }
-                                        )
-                                    })
-                                })
-                            });
-                            outputs.insert(self.model.outputs(
-                                &self.config,
-                                self.time,
-                                &self.inputs,
-                                needed,
-                            )?)
-                        }
-                    };
-                    Value::Real(get(o))
-                }
+            // Checked above: a variable of the table.
+            let spec = &table[vr as usize];
+            let value = match (&spec.access, &outputs) {
+                (Access::Input(j), _) => Value::Real(self.inputs[*j]),
+                (Access::Output { get, .. }, Some(o)) => Value::Real(get(o)),
                 _ => spec
                     .param_value(&self.config)
                     .ok_or_else(|| Failure::fatal(format!("{} has no value", spec.name)))?,
@@ -243,7 +229,7 @@ impl<M: Model> Instance<M> {
         for (i, &vr) in vrs.iter().enumerate() {
             let spec = Self::lookup(vr, Some(want))?;
             let v = value(i);
-            match (spec.access, v) {
+            match (&spec.access, v) {
                 (Access::Input(_), Value::Real(x)) => {
                     if !x.is_finite() {
                         return Err(Failure::error(format!(
@@ -270,11 +256,11 @@ impl<M: Model> Instance<M> {
                 }
             }
         }
+        let table = M::variables();
         for (i, &vr) in vrs.iter().enumerate() {
-            if let (Ok(spec), Value::Real(x)) = (Self::lookup(vr, Some(want)), value(i)) {
-                if let Access::Input(j) = spec.access {
-                    self.inputs[j] = x;
-                }
+            // Checked above: a variable of the table.
+            if let (Access::Input(j), Value::Real(x)) = (&table[vr as usize].access, value(i)) {
+                self.inputs[*j] = x;
             }
         }
         if let Some(config) = config {

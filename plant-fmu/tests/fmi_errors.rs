@@ -148,6 +148,15 @@ fn unknown_and_mistyped_value_references_are_named() {
     assert_eq!(status, ERROR);
     assert_error(&inst, &["unknown value reference 9999"]);
 
+    // A bad reference after good ones: every reference is checked before any value is
+    // written, so the caller's array keeps what it held (NaN here).
+    let inst = Inst::new("late unknown vr");
+    inst.initialize();
+    let (status, values) = inst.get_real_vr(&[vr("q1"), vr("m1"), 9999]);
+    assert_eq!(status, ERROR);
+    assert!(values.iter().all(|v| v.is_nan()), "{values:?}");
+    assert_error(&inst, &["unknown value reference 9999"]);
+
     let inst = Inst::new("mistyped vr");
     inst.initialize();
     let (status, _) = inst.get_integer(&["q1"]);
