@@ -236,6 +236,26 @@ fn a_registered_law_runs_with_its_parameters() {
     let plan = SweepPlan::new(&fmu, &run(3), &friction, Design::Grid, &laws).unwrap();
     let paper = run_sweep(&fmu, &plan, &laws, Shard::ALL, 2, &|_| ()).unwrap();
     assert_ne!(errors(&with_law)[0][1], errors(&paper)[0][1]);
+
+    // The law's parameter swept as `law.scale`, the second value around --law-param's 0.5:
+    // scale 0.5 is the halved gain again and scale 1 (= 0.5 + 100 %) the paper's.
+    let swept = SweepRun {
+        law: "scaled".into(),
+        law_params: [("scale".to_owned(), 0.5)].into(),
+        ..run(3)
+    };
+    let params = specs(&["joint1.alpha0=2", "law.scale=±100%:3"]);
+    let plan = SweepPlan::new(&fmu, &swept, &params, Design::Grid, &laws).unwrap();
+    let mut outcomes = run_sweep(&fmu, &plan, &laws, Shard::ALL, 2, &|_| ()).unwrap();
+    let scales: Vec<f64> = outcomes.iter().map(|o| o.values[1]).collect();
+    assert_eq!(scales, [0.0, 0.5, 1.0]);
+    // Scale 0 makes the learning gain 0, which the controller refuses: that set fails,
+    // the others run.
+    let zero = outcomes.remove(0);
+    let failure = zero.failure.unwrap_or_default();
+    assert!(failure.contains("learning_gain"), "{failure}");
+    assert_eq!(errors(&outcomes)[0], errors(&by_hand)[0]);
+    assert_eq!(errors(&outcomes)[1], errors(&paper)[0]);
 }
 
 #[test]
@@ -266,4 +286,26 @@ fn unknown_laws_and_law_parameters_are_refused_by_name() {
     assert!(e.contains("needs --law-param scale=VALUE"), "{e}");
     let e = refusal("pd", &[("scale", 1.0)]);
     assert!(e.contains("`pd` has no parameter `scale`"), "{e}");
+    // A swept law parameter is checked by the law's factory as well.
+    let run = SweepRun {
+        law: "scaled".into(),
+        ..run(1)
+    };
+    let swept = specs(&["law.scale=1", "law.gamma=1,2"]);
+    let e = match SweepPlan::new(&fmu, &run, &swept, Design::Grid, &laws) {
+        Ok(_) => panic!("law.gamma was accepted"),
+        Err(e) => e.to_string(),
+    };
+    assert!(e.contains("no parameter `gamma` (it takes: scale)"), "{e}");
+    let e = match SweepPlan::new(
+        &fmu,
+        &run,
+        &specs(&["law.scale=±10%:3"]),
+        Design::Grid,
+        &laws,
+    ) {
+        Ok(_) => panic!("a relative range without a default was accepted"),
+        Err(e) => e.to_string(),
+    };
+    assert!(e.contains("give --law-param scale=VALUE"), "{e}");
 }

@@ -26,10 +26,11 @@ pub struct SweepArgs {
     #[arg(long, value_name = "MODEL", default_value = "stribeck",
           value_parser = |s: &str| s.parse::<Friction>())]
     friction: Friction,
-    /// A swept parameter (repeatable): an FMU parameter (`joint1.fc`, `m1`, ...) or a
+    /// A swept parameter (repeatable): an FMU parameter (`joint1.fc`, `m1`, ...), a
     /// controller one (`ilc.learning_gain`, `ilc.lambda`, `ilc.kp`, `ilc.kv`, each also per
-    /// joint as `ilc.kp1`, ..., and `ilc.q_filter_hz`), with values `V`, `V1,V2,...`,
-    /// `LO..HI:N` (grid), `LO..HI` (Monte Carlo) or `±P%[:N]` around the default.
+    /// joint as `ilc.kp1`, ..., and `ilc.q_filter_hz`) or one of the learning law
+    /// (`law.<name>`, around its `--law-param`), with values `V`, `V1,V2,...`, `LO..HI:N`
+    /// (grid), `LO..HI` (Monte Carlo) or `±P%[:N]` around the default.
     #[arg(long = "param", value_name = "NAME=VALUES",
           value_parser = |s: &str| s.parse::<ParamSpec>().map_err(|e| e.to_string()))]
     params: Vec<ParamSpec>,
@@ -46,7 +47,8 @@ pub struct SweepArgs {
     /// registered (see `cosim::master::laws`).
     #[arg(long, value_name = "LAW", default_value = "pd")]
     law: String,
-    /// A numeric parameter of the learning law (repeatable; the built-in laws take none).
+    /// A numeric parameter of the learning law, the same for every set (repeatable; the
+    /// built-in laws take none). Swept as `--param law.<name>=...`.
     #[arg(long = "law-param", value_name = "NAME=VALUE", value_parser = law_param)]
     law_params: Vec<(String, f64)>,
     /// Communication step h [s].

@@ -5,7 +5,7 @@ use super::manifest::SweepSpec;
 use super::outcome::SetOutcome;
 use super::shard::Shard;
 use super::spec::{ParamSpec, SweepError};
-use super::target::Target;
+use super::target::{Target, LAW_PREFIX};
 use crate::importer::Fmu;
 use crate::master::{arm_experiment_with_law, ArmIlcConfig, Friction, LawSpec, Laws, Restart};
 use controller::{grid_steps, IlcSettings, PaperTrajectory, Trajectory};
@@ -73,7 +73,6 @@ impl SweepPlan {
         grid_steps(trajectory.duration(), run.step)
             .map_err(|e| option(format!("--step {}", run.step), e.to_string()))?;
         let defaults = base_settings(run);
-        build_law(laws, run, &defaults).map_err(|e| option(format!("--law {}", run.law), e))?;
         let mut targets = Vec::with_capacity(params.len());
         let mut swept = Vec::with_capacity(params.len());
         for (i, spec) in params.iter().enumerate() {
@@ -102,13 +101,21 @@ impl SweepPlan {
             params: swept,
             design,
         };
-        Ok(Self {
+        let plan = Self {
             spec,
             run: run.clone(),
             targets,
             sets,
             trajectory,
-        })
+        };
+        // A law that builds for neither the first nor the last set is refused now (an
+        // unknown law, a parameter it lacks or does not take); one that fails only for some
+        // sets' values fails those sets, as a plant parameter out of range does.
+        let builds = |index| build_law(laws, run, &plan.config(&plan.values(index)).settings);
+        if let (Err(e), Err(_)) = (builds(0), builds(plan.sets - 1)) {
+            return Err(option(format!("--law {}", run.law), e));
+        }
+        Ok(plan)
     }
 
     /// The resolved spec.
@@ -190,23 +197,31 @@ fn base_settings(run: &SweepRun) -> IlcSettings {
     for (name, value) in &run.law_params {
         settings
             .extra
-            .insert(format!("law.{name}"), value.to_string());
+            .insert(format!("{LAW_PREFIX}{name}"), value.to_string());
     }
     settings
 }
 
-/// The law of `run` built from `laws` for `settings` (a set's, after its swept controller
-/// parameters are applied).
+/// The law of `run` built from `laws` for a set's `settings`: its swept controller gains
+/// applied, and its law parameters the `law.NAME` entries (`--law-param`s and swept ones).
 fn build_law(
     laws: &Laws,
     run: &SweepRun,
     settings: &IlcSettings,
 ) -> Result<Box<dyn controller::LearningLaw>, String> {
+    let params: BTreeMap<String, f64> = settings
+        .extra
+        .iter()
+        .filter_map(|(key, value)| {
+            let name = key.strip_prefix(LAW_PREFIX)?;
+            Some((name.to_owned(), value.parse().ok()?))
+        })
+        .collect();
     laws.build(&LawSpec {
         name: &run.law,
         settings,
         step: run.step,
-        params: &run.law_params,
+        params: &params,
     })
     .map_err(|e| e.to_string())
 }

@@ -1,5 +1,6 @@
-//! What a swept parameter sets: a Real parameter of the plant FMU, or a controller setting
-//! in the `ilc.` namespace ([`Target`]).
+//! What a swept parameter sets: a Real parameter of the plant FMU, a controller setting in
+//! the `ilc.` namespace, or a parameter of the learning law in the `law.` namespace
+//! ([`Target`]).
 
 use crate::importer::Fmu;
 use controller::IlcSettings;
@@ -7,6 +8,8 @@ use model_description::Causality;
 
 /// The prefix of controller parameters.
 const PREFIX: &str = "ilc.";
+/// The prefix of learning-law parameters, as the controller settings record them.
+pub(crate) const LAW_PREFIX: &str = "law.";
 
 /// A per-joint controller gain.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -55,6 +58,9 @@ pub enum Target {
     },
     /// `ilc.q_filter_hz`: the Q-filter's cut-off frequency \[Hz\].
     QFilter,
+    /// `law.<name>`: a parameter of the learning law (its `--law-param <name>`), which the
+    /// law's factory checks.
+    Law(String),
 }
 
 /// The names of the controller parameters, for messages.
@@ -72,6 +78,12 @@ impl Target {
     /// name must be a Real parameter of the FMU (causality parameter or input). The error
     /// says why the name is not usable.
     pub fn resolve(name: &str, fmu: &Fmu, joints: usize) -> Result<Self, String> {
+        if let Some(param) = name.strip_prefix(LAW_PREFIX) {
+            if param.is_empty() {
+                return Err(format!("`{name}` names no law parameter"));
+            }
+            return Ok(Self::Law(param.to_owned()));
+        }
         let Some(rest) = name.strip_prefix(PREFIX) else {
             let variable = fmu.variable(name).map_err(|e| e.to_string())?;
             if variable.as_real().is_none() {
@@ -136,6 +148,13 @@ impl Target {
                 }
             }
             Self::QFilter => Err("there is no Q-filter by default to take a range around".into()),
+            Self::Law(param) => settings
+                .extra
+                .get(&format!("{LAW_PREFIX}{param}"))
+                .and_then(|v| v.parse().ok())
+                .ok_or_else(|| {
+                    format!("give --law-param {param}=VALUE to take a range around, or a range")
+                }),
         }
     }
 
@@ -152,6 +171,11 @@ impl Target {
                 }
             }
             Self::QFilter => settings.q_filter_hz = Some(value),
+            Self::Law(param) => {
+                settings
+                    .extra
+                    .insert(format!("{LAW_PREFIX}{param}"), value.to_string());
+            }
         }
     }
 }
