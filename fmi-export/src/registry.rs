@@ -29,7 +29,9 @@ use std::ptr;
 use std::sync::atomic::{AtomicPtr, AtomicU64, Ordering};
 use std::sync::Arc;
 
-/// How many instances of one shared library can be live at once.
+/// How many instances of one shared library can be live at once. The table takes 64 bytes
+/// of zero-initialised static memory per entry (256 KiB), of which the pages of entries
+/// never used are never touched.
 pub const CAPACITY: usize = 4096;
 
 /// An instance with the logger it reports to.
