@@ -8,6 +8,12 @@
 //!   1000 × (get outputs, controller, set inputs, do_step), the learning update. A fresh
 //!   experiment per iteration (set up outside the timing), so every iteration runs the same
 //!   trial; both give bitwise the same error_l1 (checked first), i.e. the same work.
+//! - `ilc_trial.interleaved`: the same two trials timed alternately, pair by pair (one of
+//!   each, in the order FMU first and in-process first by turns), after criterion's runs.
+//!   The host of the 2-core VM changes its speed by up to 1.7× within minutes; criterion
+//!   measures one side for seconds and then the other, so its two medians can come from
+//!   different speeds. Within a pair the speed is the same, so the median of the per-pair
+//!   ratios is ratio 1 as `cargo xtask bench` reports it.
 //! - `fmi_step/*`: a trivial step — the frictionless arm without gravity, at rest, τ = 0,
 //!   h = 1 ms: the state never changes, so the integrator takes one internal step per
 //!   communication step (its error estimate is zero) and the cost is the fixed cost of a
@@ -29,6 +35,7 @@ use std::convert::Infallible;
 use std::hint::black_box;
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
+use std::time::Instant;
 
 /// Communication step.
 const H: f64 = 1e-3;
@@ -67,6 +74,49 @@ fn trial(experiment: &mut IlcExperiment<impl Slave>) -> f64 {
         })
         .expect("trial");
     error
+}
+
+/// Pairs of interleaved trials (about 1 s in all), after this many unreported warm-up pairs.
+const PAIRS: usize = 300;
+const WARM_UP_PAIRS: usize = 20;
+
+/// The duration of the next trial of `experiment` in ns.
+fn timed_trial(experiment: &mut IlcExperiment<impl Slave>) -> f64 {
+    let start = Instant::now();
+    black_box(trial(experiment));
+    start.elapsed().as_secs_f64() * 1e9
+}
+
+/// The median of `values`.
+fn median(mut values: Vec<f64>) -> f64 {
+    values.sort_by(f64::total_cmp);
+    let n = values.len();
+    if n % 2 == 1 {
+        values[n / 2]
+    } else {
+        0.5 * (values[n / 2 - 1] + values[n / 2])
+    }
+}
+
+/// Medians of FMU trials, in-process trials and their per-pair ratios, timed alternately.
+fn interleaved_trials(fmu: &Fmu) -> [f64; 3] {
+    let (mut through_fmu, mut in_process, mut ratios) = (Vec::new(), Vec::new(), Vec::new());
+    for k in 0..WARM_UP_PAIRS + PAIRS {
+        let (mut a, mut b) = (fmu_experiment(fmu), in_process_experiment());
+        let (t_fmu, t_lib) = if k % 2 == 0 {
+            let t_fmu = timed_trial(&mut a);
+            (t_fmu, timed_trial(&mut b))
+        } else {
+            let t_lib = timed_trial(&mut b);
+            (timed_trial(&mut a), t_lib)
+        };
+        if k >= WARM_UP_PAIRS {
+            through_fmu.push(t_fmu);
+            in_process.push(t_lib);
+            ratios.push(t_fmu / t_lib);
+        }
+    }
+    [median(through_fmu), median(in_process), median(ratios)]
 }
 
 /// An initialized instance of the trivial-step plant and its τ and output references.
@@ -177,6 +227,18 @@ fn main() {
         assert_eq!(y, [-1.0, 1.0, 0.0, 0.0], "the trivial plant moved");
     }
     c.final_summary();
+
+    let [t_fmu, t_lib, ratio] = interleaved_trials(&fmu);
+    eprintln!(
+        "ilc_trial interleaved ({PAIRS} pairs): FMU {:.3} ms, in-process {:.3} ms, median \
+         ratio {ratio:.3}",
+        t_fmu * 1e-6,
+        t_lib * 1e-6
+    );
+    figures.put("ilc_trial.interleaved.fmu_ns", &[t_fmu]);
+    figures.put("ilc_trial.interleaved.in_process_ns", &[t_lib]);
+    figures.put("ilc_trial.interleaved.ratio", &[ratio]);
+    figures.put("ilc_trial.interleaved.pairs", &[PAIRS as f64]);
 
     for id in [
         "ilc_trial/fmu",

@@ -4,7 +4,8 @@
 //!
 //! 1. `cargo bench -p ilcosim-tests --bench fmi_overhead` (criterion): one ILC trial through
 //!    TwoLinkArm.fmu and with the plant linked in-process, and one trivial communication step
-//!    through FMI and in-process (`fmi_overhead.txt`);
+//!    through FMI and in-process (`fmi_overhead.txt`); then the two trials again, timed
+//!    alternately in pairs, which gives ratio 1;
 //! 2. `cargo bench -p ilcosim-tests --bench solver_work`: RHS evaluations per simulated second for
 //!    1e-8 accuracy in q (`solver_work.txt`);
 //! 3. `benches/python/fmpy_trial.py` with the venv's Python: the same ILC trial and step through
@@ -277,8 +278,15 @@ pub fn run(ws: &Workspace, options: Options) -> Result<()> {
     let o = Figures::read(&out.join("fmi_overhead.txt"))?;
     let s = Figures::read(&out.join("solver_work.txt"))?;
     let p = Figures::read(&out.join("fmpy.txt"))?;
-    let trial_fmu = o.get("ilc_trial.fmu.median_ns")? * 1e-6;
-    let trial_lib = o.get("ilc_trial.in_process.median_ns")? * 1e-6;
+    // Ratio 1 from the interleaved pairs (the host's speed drifts between criterion's runs).
+    let trial_fmu = o.get("ilc_trial.interleaved.fmu_ns")? * 1e-6;
+    let trial_lib = o.get("ilc_trial.interleaved.in_process_ns")? * 1e-6;
+    let r1 = o.get("ilc_trial.interleaved.ratio")?;
+    let pairs = o.get("ilc_trial.interleaved.pairs")?;
+    let (criterion_fmu, criterion_lib) = (
+        o.get("ilc_trial.fmu.median_ns")? * 1e-6,
+        o.get("ilc_trial.in_process.median_ns")? * 1e-6,
+    );
     let step_fmu = o.get("fmi_step.fmu.median_ns")?;
     let step_lib = o.get("fmi_step.in_process.median_ns")?;
     let calls = o.get("fmi_step.calls_only.median_ns")?;
@@ -298,7 +306,6 @@ pub fn run(ws: &Workspace, options: Options) -> Result<()> {
         "{:<58} {:>13} {:>13} {:>9} {:>8}",
         "measure", "cosim", "reference", "ratio", "target"
     );
-    let r1 = trial_fmu / trial_lib;
     row(
         &mut t,
         "1 ILC trial via FMU / in-process plant (stribeck, 1000 h)",
@@ -307,6 +314,12 @@ pub fn run(ws: &Workspace, options: Options) -> Result<()> {
         r1,
         "<= 1.10",
         verdict(r1, 1.10, true),
+    );
+    let _ = writeln!(
+        t,
+        "  medians of {pairs} interleaved pairs, ratio = median of the pair ratios; criterion, \
+         one side after the other: {criterion_fmu:.3} / {criterion_lib:.3} ms = {:.3}",
+        criterion_fmu / criterion_lib
     );
     row(
         &mut t,
