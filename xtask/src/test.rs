@@ -2,8 +2,11 @@
 //! in that order, stopping at the first stage that fails.
 //!
 //! The Rust tests run with `--release`: the FMU and the `cosim` binary are release builds
-//! anyway, so the dependency tree is compiled once, and the physics-heavy tests run many
-//! times faster than in a debug build.
+//! anyway, and the physics-heavy tests run many times faster than in a debug build. The
+//! `cosim` binary the FMPy tests use is the one `cargo test` builds for the integration
+//! tests (`build` stage, `--no-run`): a separate `cargo build -p cosim` resolves the
+//! dependencies' features for cosim alone, without the test dependencies', and so compiled
+//! most of the dependency tree a second time.
 
 use crate::util::{self, Workspace};
 use crate::{controller_fmu, fmu, setup};
@@ -66,9 +69,15 @@ const STAGES: [Stage; 7] = [
         env.controller_fmu = Some(controller_fmu::build(ws)?);
         Ok(())
     }),
-    ("cosim binary", |ws, env| {
-        util::run(&mut ws.cargo(["build", "--release", "-p", "cosim", "--bin", "cosim"]))?;
-        env.cosim = Some(ws.release_dir().join("cosim"));
+    ("build", |ws, env| {
+        util::run(&mut ws.cargo(["test", "--workspace", "--release", "--no-run"]))?;
+        let cosim = ws.release_dir().join("cosim");
+        anyhow::ensure!(
+            cosim.is_file(),
+            "cargo test --no-run built no {} (cosim's integration tests need it)",
+            cosim.display()
+        );
+        env.cosim = Some(cosim);
         Ok(())
     }),
     ("cargo test", |ws, env| {
