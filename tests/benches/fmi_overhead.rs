@@ -13,7 +13,7 @@
 //!   The host of the 2-core VM changes its speed by up to 1.7× within minutes; criterion
 //!   measures one side for seconds and then the other, so its two medians can come from
 //!   different speeds. Within a pair the speed is the same, so the median of the per-pair
-//!   ratios is ratio 1 as `cargo xtask bench` reports it.
+//!   ratios is ratio 1 as `cargo xtask bench` reports it (from the durations written here).
 //! - `fmi_step/*`: a trivial step — the frictionless arm without gravity, at rest, τ = 0,
 //!   h = 1 ms: the state never changes, so the integrator takes one internal step per
 //!   communication step (its error estimate is zero) and the cost is the fixed cost of a
@@ -87,20 +87,9 @@ fn timed_trial(experiment: &mut IlcExperiment<impl Slave>) -> f64 {
     start.elapsed().as_secs_f64() * 1e9
 }
 
-/// The median of `values`.
-fn median(mut values: Vec<f64>) -> f64 {
-    values.sort_by(f64::total_cmp);
-    let n = values.len();
-    if n % 2 == 1 {
-        values[n / 2]
-    } else {
-        0.5 * (values[n / 2 - 1] + values[n / 2])
-    }
-}
-
-/// Medians of FMU trials, in-process trials and their per-pair ratios, timed alternately.
-fn interleaved_trials(fmu: &Fmu) -> [f64; 3] {
-    let (mut through_fmu, mut in_process, mut ratios) = (Vec::new(), Vec::new(), Vec::new());
+/// Durations in ns of FMU trials and of in-process trials, timed alternately in pairs.
+fn interleaved_trials(fmu: &Fmu) -> (Vec<f64>, Vec<f64>) {
+    let (mut through_fmu, mut in_process) = (Vec::new(), Vec::new());
     for k in 0..WARM_UP_PAIRS + PAIRS {
         let (mut a, mut b) = (fmu_experiment(fmu), in_process_experiment());
         let (t_fmu, t_lib) = if k % 2 == 0 {
@@ -113,10 +102,9 @@ fn interleaved_trials(fmu: &Fmu) -> [f64; 3] {
         if k >= WARM_UP_PAIRS {
             through_fmu.push(t_fmu);
             in_process.push(t_lib);
-            ratios.push(t_fmu / t_lib);
         }
     }
-    [median(through_fmu), median(in_process), median(ratios)]
+    (through_fmu, in_process)
 }
 
 /// An initialized instance of the trivial-step plant and its τ and output references.
@@ -228,17 +216,10 @@ fn main() {
     }
     c.final_summary();
 
-    let [t_fmu, t_lib, ratio] = interleaved_trials(&fmu);
-    eprintln!(
-        "ilc_trial interleaved ({PAIRS} pairs): FMU {:.3} ms, in-process {:.3} ms, median \
-         ratio {ratio:.3}",
-        t_fmu * 1e-6,
-        t_lib * 1e-6
-    );
-    figures.put("ilc_trial.interleaved.fmu_ns", &[t_fmu]);
-    figures.put("ilc_trial.interleaved.in_process_ns", &[t_lib]);
-    figures.put("ilc_trial.interleaved.ratio", &[ratio]);
-    figures.put("ilc_trial.interleaved.pairs", &[PAIRS as f64]);
+    // The pairs' durations, in pair order; `cargo xtask bench` takes the medians.
+    let (t_fmu, t_lib) = interleaved_trials(&fmu);
+    figures.put("ilc_trial.interleaved.fmu_ns", &t_fmu);
+    figures.put("ilc_trial.interleaved.in_process_ns", &t_lib);
 
     for id in [
         "ilc_trial/fmu",

@@ -82,9 +82,17 @@ impl Figures {
 
     /// The first number of `key`.
     fn get(&self, key: &str) -> Result<f64> {
+        self.all(key)?
+            .first()
+            .copied()
+            .with_context(|| format!("{}: figure `{key}` has no number", self.file.display()))
+    }
+
+    /// All numbers of `key`.
+    fn all(&self, key: &str) -> Result<&[f64]> {
         self.values
             .get(key)
-            .and_then(|v| v.first().copied())
+            .map(Vec::as_slice)
             .with_context(|| format!("{} has no figure `{key}`", self.file.display()))
     }
 }
@@ -279,10 +287,19 @@ pub fn run(ws: &Workspace, options: Options) -> Result<()> {
     let s = Figures::read(&out.join("solver_work.txt"))?;
     let p = Figures::read(&out.join("fmpy.txt"))?;
     // Ratio 1 from the interleaved pairs (the host's speed drifts between criterion's runs).
-    let trial_fmu = o.get("ilc_trial.interleaved.fmu_ns")? * 1e-6;
-    let trial_lib = o.get("ilc_trial.interleaved.in_process_ns")? * 1e-6;
-    let r1 = o.get("ilc_trial.interleaved.ratio")?;
-    let pairs = o.get("ilc_trial.interleaved.pairs")?;
+    let pair_fmu = o.all("ilc_trial.interleaved.fmu_ns")?;
+    let pair_lib = o.all("ilc_trial.interleaved.in_process_ns")?;
+    if pair_fmu.is_empty() || pair_fmu.len() != pair_lib.len() {
+        bail!(
+            "fmi_overhead.txt: {} FMU and {} in-process trials, not equal non-zero counts",
+            pair_fmu.len(),
+            pair_lib.len()
+        );
+    }
+    let pairs = pair_fmu.len();
+    let trial_fmu = median(pair_fmu.to_vec()) * 1e-6;
+    let trial_lib = median(pair_lib.to_vec()) * 1e-6;
+    let r1 = median(pair_fmu.iter().zip(pair_lib).map(|(f, l)| f / l).collect());
     let (criterion_fmu, criterion_lib) = (
         o.get("ilc_trial.fmu.median_ns")? * 1e-6,
         o.get("ilc_trial.in_process.median_ns")? * 1e-6,
