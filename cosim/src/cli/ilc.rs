@@ -16,7 +16,8 @@ use controller::{CsvTrajectory, IlcSettings, PaperTrajectory, Trajectory, TrialM
 use cosim::export::ControllerExport;
 use cosim::importer::Fmu;
 use cosim::master::{
-    arm_experiment_with_law, ArmIlcConfig, Friction, LawSpec, Laws, Restart, TrialOutcome,
+    arm_experiment_with_law, set_law_param, ArmIlcConfig, Friction, LawSpec, Laws, Restart,
+    TrialOutcome,
 };
 use cosim::output::{is_sampled_trial, ResultsDir, SummaryRow};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -142,10 +143,8 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
         ..IlcSettings::paper()
     };
     let law_params: BTreeMap<String, f64> = args.law_params.iter().cloned().collect();
-    for (name, value) in &law_params {
-        settings
-            .extra
-            .insert(format!("law.{name}"), value.to_string());
+    for (name, &value) in &law_params {
+        set_law_param(&mut settings, name, value);
     }
     let law = laws.build(&LawSpec {
         name: &args.law,

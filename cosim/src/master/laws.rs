@@ -115,6 +115,30 @@ impl LawSpec<'_> {
     }
 }
 
+/// The prefix under which a law's parameters are recorded in [`IlcSettings::extra`], and so
+/// in the trial memory: `law.NAME`. `cosim sweep` also takes it for a swept law parameter.
+pub const LAW_PARAM_PREFIX: &str = "law.";
+
+/// Records the law parameter `name` = `value` in `settings` (as `law.NAME`, in shortest
+/// round-trip form).
+pub fn set_law_param(settings: &mut IlcSettings, name: &str, value: f64) {
+    settings
+        .extra
+        .insert(format!("{LAW_PARAM_PREFIX}{name}"), value.to_string());
+}
+
+/// The law parameters recorded in `settings` by [`set_law_param`].
+pub fn law_params(settings: &IlcSettings) -> BTreeMap<String, f64> {
+    settings
+        .extra
+        .iter()
+        .filter_map(|(key, value)| {
+            let name = key.strip_prefix(LAW_PARAM_PREFIX)?;
+            Some((name.to_owned(), value.parse().ok()?))
+        })
+        .collect()
+}
+
 /// A law factory: builds the law from the run's [`LawSpec`].
 pub type LawFactory = dyn Fn(&LawSpec<'_>) -> Result<Box<dyn LearningLaw>, LawError> + Send + Sync;
 

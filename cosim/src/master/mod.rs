@@ -17,6 +17,6 @@ pub use error::MasterError;
 pub use fmu_slave::{FmuSlave, Restart, SlaveSetup};
 pub use ilc::{IlcExperiment, RunSummary, TrialOutcome};
 pub use input::{InputError, InputTable};
-pub use laws::{LawError, LawFactory, LawSpec, Laws};
+pub use laws::{law_params, set_law_param, LawError, LawFactory, LawSpec, Laws, LAW_PARAM_PREFIX};
 pub use simulate::{simulate, SimulationSpec};
 pub use slave::{Slave, SlaveError};

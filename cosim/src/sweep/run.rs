@@ -5,9 +5,12 @@ use super::manifest::SweepSpec;
 use super::outcome::SetOutcome;
 use super::shard::Shard;
 use super::spec::{ParamSpec, SweepError};
-use super::target::{Target, LAW_PREFIX};
+use super::target::Target;
 use crate::importer::Fmu;
-use crate::master::{arm_experiment_with_law, ArmIlcConfig, Friction, LawSpec, Laws, Restart};
+use crate::master::{
+    arm_experiment_with_law, law_params, set_law_param, ArmIlcConfig, Friction, LawSpec, Laws,
+    Restart,
+};
 use controller::{grid_steps, IlcSettings, PaperTrajectory, Trajectory};
 use rayon::prelude::*;
 use std::collections::BTreeMap;
@@ -194,10 +197,8 @@ impl SweepPlan {
 /// `law.NAME` (as `cosim ilc` records them).
 fn base_settings(run: &SweepRun) -> IlcSettings {
     let mut settings = IlcSettings::paper();
-    for (name, value) in &run.law_params {
-        settings
-            .extra
-            .insert(format!("{LAW_PREFIX}{name}"), value.to_string());
+    for (name, &value) in &run.law_params {
+        set_law_param(&mut settings, name, value);
     }
     settings
 }
@@ -209,19 +210,11 @@ fn build_law(
     run: &SweepRun,
     settings: &IlcSettings,
 ) -> Result<Box<dyn controller::LearningLaw>, String> {
-    let params: BTreeMap<String, f64> = settings
-        .extra
-        .iter()
-        .filter_map(|(key, value)| {
-            let name = key.strip_prefix(LAW_PREFIX)?;
-            Some((name.to_owned(), value.parse().ok()?))
-        })
-        .collect();
     laws.build(&LawSpec {
         name: &run.law,
         settings,
         step: run.step,
-        params: &params,
+        params: &law_params(settings),
     })
     .map_err(|e| e.to_string())
 }

@@ -3,13 +3,12 @@
 //! ([`Target`]).
 
 use crate::importer::Fmu;
+use crate::master::{law_params, set_law_param, LAW_PARAM_PREFIX};
 use controller::IlcSettings;
 use model_description::Causality;
 
 /// The prefix of controller parameters.
 const PREFIX: &str = "ilc.";
-/// The prefix of learning-law parameters, as the controller settings record them.
-pub(crate) const LAW_PREFIX: &str = "law.";
 
 /// A per-joint controller gain.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -78,7 +77,7 @@ impl Target {
     /// name must be a Real parameter of the FMU (causality parameter or input). The error
     /// says why the name is not usable.
     pub fn resolve(name: &str, fmu: &Fmu, joints: usize) -> Result<Self, String> {
-        if let Some(param) = name.strip_prefix(LAW_PREFIX) {
+        if let Some(param) = name.strip_prefix(LAW_PARAM_PREFIX) {
             if param.is_empty() {
                 return Err(format!("`{name}` names no law parameter"));
             }
@@ -148,13 +147,9 @@ impl Target {
                 }
             }
             Self::QFilter => Err("there is no Q-filter by default to take a range around".into()),
-            Self::Law(param) => settings
-                .extra
-                .get(&format!("{LAW_PREFIX}{param}"))
-                .and_then(|v| v.parse().ok())
-                .ok_or_else(|| {
-                    format!("give --law-param {param}=VALUE to take a range around, or a range")
-                }),
+            Self::Law(param) => law_params(settings).get(param).copied().ok_or_else(|| {
+                format!("give --law-param {param}=VALUE to take a range around, or a range")
+            }),
         }
     }
 
@@ -171,11 +166,7 @@ impl Target {
                 }
             }
             Self::QFilter => settings.q_filter_hz = Some(value),
-            Self::Law(param) => {
-                settings
-                    .extra
-                    .insert(format!("{LAW_PREFIX}{param}"), value.to_string());
-            }
+            Self::Law(param) => set_law_param(settings, param, value),
         }
     }
 }
