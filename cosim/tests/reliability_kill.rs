@@ -33,8 +33,12 @@ fn fmu() -> Option<PathBuf> {
 }
 
 fn ilc(fmu: &Path, out: &Path) -> Command {
+    // A SIGKILLed run cannot remove the FMU it unpacked: keep those copies in the test's own
+    // directory instead of the system's temporary one.
+    let tmp = out.parent().expect("out is inside the test directory");
     let mut cmd = Command::new(env!("CARGO_BIN_EXE_cosim"));
-    cmd.args(["ilc", "--friction", "stribeck", "--trials"])
+    cmd.env("TMPDIR", tmp)
+        .args(["ilc", "--friction", "stribeck", "--trials"])
         .arg(TRIALS.to_string())
         .arg("--fmu")
         .arg(fmu)
