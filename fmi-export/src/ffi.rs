@@ -41,6 +41,7 @@ fn panic_text(payload: &(dyn Any + Send)) -> String {
 /// locks it, logs the call (`logCalls`, with `args`), checks the calling state, runs the body
 /// with panics caught, applies the state transition of the outcome and finally passes the
 /// collected messages to the logger with the instance unlocked.
+#[inline(always)]
 fn call<M: Model>(
     c: fmi2Component,
     function: Function,
@@ -89,6 +90,7 @@ fn refusal_record() -> Record {
     )
 }
 
+#[inline(always)]
 fn run<M: Model>(
     instance: &mut Instance<M>,
     logger: &Logger,

@@ -217,6 +217,7 @@ impl<M: Model> Instance<M> {
 
     /// Writes the variables `vrs` (of base type `want`) with `value(i)`; either all values
     /// are taken or, on a failure, none.
+    #[inline]
     fn set_values(
         &mut self,
         want: BaseType,
@@ -298,6 +299,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2SetReal`.
+    #[inline]
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> CallResult {
         self.set_values(BaseType::Real, vrs, |i| Value::Real(values[i]))
     }
@@ -322,6 +324,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2DoStep`.
+    #[inline]
     pub fn do_step(&mut self, t: f64, h: f64) -> CallResult {
         if !t.is_finite() {
             return Err(Failure::error(format!(
