@@ -11,7 +11,12 @@ gets, to compare with cosim.
    the caller can check that both compute the same trial.
 2. ``fmpy.step_ns``: one communication step's calls (setReal, doStep, getReal) on the trivial
    step of the Rust benchmark (frictionless arm without gravity at rest, tau = 0, h = 1 ms).
-3. ``scipy.<case>.*``: right-hand-side evaluations per simulated second that scipy's DOP853
+3. ``fmpy.simulate_s``: ``fmpy.simulate_fmu`` on the FMU's default experiment (0 to 1 s,
+   h = 1 ms, no input) recording every Real output, the FMU unpacked and its model
+   description read once (passed in, so neither is timed): what the Rust benchmark's
+   ``simulate/fmu`` computes for ``cosim simulate``. Median over repetitions; the number of
+   rows and the last row are written, so the caller can check that both computed the same.
+4. ``scipy.<case>.*``: right-hand-side evaluations per simulated second that scipy's DOP853
    (``solve_ivp``) needs for 1e-8 absolute accuracy in q on the two runs of
    ``tests/benches/solver_work.rs``, on the same equations written here from the textbook
    model of ``tests/python/arm.py``: rtol = 10^(-k/4), atol = rtol/100, k = 12..52, scanned
@@ -35,6 +40,7 @@ import statistics
 import sys
 import time
 
+import fmpy
 import numpy as np
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
@@ -151,6 +157,18 @@ def bench_step(unzipped, description, steps, figures):
     figures["fmpy.step_ns"] = [best * 1e9]
 
 
+def bench_simulate(unzipped, description, repeats, figures):
+    outputs = [v.name for v in description.modelVariables if v.causality == "output" and v.type == "Real"]
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        result = fmpy.simulate_fmu(unzipped, model_description=description, output=outputs)
+        times.append(time.perf_counter() - t0)
+    figures["fmpy.simulate_s"] = [statistics.median(times)]
+    figures["fmpy.simulate_rows"] = [float(len(result))]
+    figures["fmpy.simulate_last_row"] = [float(x) for x in result[-1]]
+
+
 def rhs_for(p, tau, friction):
     """x' = f(t, x), x = (q1, q2, q1', q2'): M(q) q'' = tau - C(q, q') q' - G(q) - F(q')."""
     tau = np.asarray(tau, dtype=float)
@@ -235,6 +253,7 @@ def main():
     try:
         bench_trial(unzipped, description, 3 if args.quick else 15, figures)
         bench_step(unzipped, description, 2000 if args.quick else 20000, figures)
+        bench_simulate(unzipped, description, 5 if args.quick else 30, figures)
     finally:
         shutil.rmtree(unzipped, ignore_errors=True)
     bench_solver(read_figures(args.rust_solver) if args.rust_solver else {}, figures)

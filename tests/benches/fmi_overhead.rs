@@ -20,6 +20,11 @@
 //!   step. `fmu` = set_reals(τ1, τ2) + do_step + get_reals(q1, q2, q̇1, q̇2) through the
 //!   importer; `in_process` = `Plant::step` plus reading the state; `calls_only` =
 //!   set_reals + get_reals without stepping. fmu − in_process is the FMI overhead of a step.
+//! - `simulate/fmu`: what `cosim simulate` computes for TwoLinkArm.fmu, in process: its default
+//!   experiment (0 to 1 s, h = 1 ms, no input), set up from the open FMU (instantiation,
+//!   initialization), every Real output recorded at start and after each step, terminated.
+//!   `benches/python/fmpy_trial.py` times `fmpy.simulate_fmu` on the same; both write the last
+//!   recorded row, so `cargo xtask bench` can check that they computed the same simulation.
 
 #[allow(dead_code)] // each benchmark uses a part
 mod common;
@@ -27,9 +32,13 @@ mod common;
 use common::{fmu_path, out_dir, Figures};
 use controller::{IlcController, IlcSettings, PaperTrajectory, Trajectory};
 use cosim::importer::{Fmu, Instance, ValueType, VariableRefs};
-use cosim::master::{arm_experiment, ArmIlcConfig, Friction, IlcExperiment, Restart, Slave};
+use cosim::master::{
+    arm_experiment, simulate, ArmIlcConfig, FmuSlave, Friction, IlcExperiment, Restart,
+    SimulationSpec, Slave, SlaveSetup,
+};
 use criterion::{BatchSize, Criterion};
 use ilcosim_tests::PlantSlave;
+use model_description::Causality;
 use plant_fmu::physics::{FrictionModel, Plant, PlantConfig};
 use std::convert::Infallible;
 use std::hint::black_box;
@@ -132,6 +141,43 @@ fn trivial_plant() -> Plant {
     Plant::new(config).expect("trivial plant")
 }
 
+/// `cosim simulate`'s run of `fmu` without the CSV: the default experiment, every Real
+/// output recorded at start and after each step. Returns the rows `[t, outputs...]`.
+fn simulate_default(fmu: &Fmu) -> Vec<Vec<f64>> {
+    let md = fmu.model_description();
+    let de = md.default_experiment.clone().unwrap_or_default();
+    let (start, stop) = (
+        de.start_time.unwrap_or(0.0),
+        de.stop_time.expect("a stop time"),
+    );
+    let outputs = md
+        .model_variables
+        .iter()
+        .filter(|v| v.causality == Causality::Output && ValueType::of(v.kind()) == ValueType::Real)
+        .map(|v| v.name.clone())
+        .collect();
+    let setup = SlaveSetup {
+        inputs: Vec::new(),
+        outputs,
+        parameters: Vec::new(),
+        start_time: start,
+        stop_time: Some(stop),
+        restart: Restart::ResetAndInitialize,
+    };
+    let mut slave = FmuSlave::new(fmu, "simulate", setup).expect("set up the simulation");
+    let spec = SimulationSpec {
+        start,
+        stop,
+        step: de.step_size.expect("a step size"),
+        variable_step: fmu
+            .co_simulation()
+            .can_handle_variable_communication_step_size,
+    };
+    let rows = simulate(&mut slave, None, &spec).expect("simulate");
+    slave.instance_mut().terminate().expect("terminate");
+    rows
+}
+
 fn main() {
     let fmu = Fmu::open(fmu_path()).expect("open TwoLinkArm.fmu (run `cargo xtask fmu`)");
     let mut figures = Figures::default();
@@ -150,6 +196,9 @@ fn main() {
     let mut plant = trivial_plant();
     let stats = plant.step([0.0; 2], H).expect("trivial step");
     figures.put("fmi_step.rhs_evals", &[stats.rhs_evals as f64]);
+    let rows = simulate_default(&fmu);
+    figures.put("simulate.rows", &[rows.len() as f64]);
+    figures.put("simulate.last_row", rows.last().expect("rows"));
 
     let dir = out_dir().join("criterion");
     // No plots: criterion's need a system font, and the table is what `xtask bench` shows.
@@ -214,6 +263,11 @@ fn main() {
         instance.get_reals(&outputs, &mut y).unwrap();
         assert_eq!(y, [-1.0, 1.0, 0.0, 0.0], "the trivial plant moved");
     }
+    {
+        let mut group = c.benchmark_group("simulate");
+        group.bench_function("fmu", |b| b.iter(|| black_box(simulate_default(&fmu))));
+        group.finish();
+    }
     c.final_summary();
 
     // The pairs' durations, in pair order; `cargo xtask bench` takes the medians.
@@ -227,6 +281,7 @@ fn main() {
         "fmi_step/fmu",
         "fmi_step/in_process",
         "fmi_step/calls_only",
+        "simulate/fmu",
     ] {
         let path = dir.join(id).join("new/estimates.json");
         let text =

@@ -9,7 +9,8 @@
 //! 2. `cargo bench -p ilcosim-tests --bench solver_work`: RHS evaluations per simulated second for
 //!    1e-8 accuracy in q (`solver_work.txt`);
 //! 3. `benches/python/fmpy_trial.py` with the venv's Python: the same ILC trial and step through
-//!    FMPy, and scipy's DOP853 on the same equations (`fmpy.txt`);
+//!    FMPy, `fmpy.simulate_fmu` on the default experiment, and scipy's DOP853 on the same
+//!    equations (`fmpy.txt`);
 //! 4. `cosim sweep` (release build) on 1 worker and on all cores, timed by the sweep itself
 //!    (its `ran N sets in T s ...; peak RSS K kB` line) and checked to give the same
 //!    `sweep.csv`.
@@ -310,6 +311,27 @@ pub fn run(ws: &Workspace, options: Options) -> Result<()> {
     let trial_py = p.get("fmpy.trial_s")? * 1e3;
     let step_py = p.get("fmpy.step_ns")?;
     let (e_cosim, e_py) = (o.get("ilc_trial.error_l1")?, p.get("fmpy.trial_error_l1")?);
+    let simulate_cosim = o.get("simulate.fmu.median_ns")? * 1e-6;
+    let simulate_py = p.get("fmpy.simulate_s")? * 1e3;
+    let (rows_cosim, rows_py) = (o.get("simulate.rows")?, p.get("fmpy.simulate_rows")?);
+    let (last_cosim, last_py) = (
+        o.all("simulate.last_row")?,
+        p.all("fmpy.simulate_last_row")?,
+    );
+    if rows_cosim != rows_py || last_cosim.len() != last_py.len() {
+        bail!(
+            "cosim and fmpy.simulate_fmu did not record the same simulation: {rows_cosim} and \
+             {rows_py} rows of {} and {} columns",
+            last_cosim.len(),
+            last_py.len()
+        );
+    }
+    // The largest difference in the last row, relative to the value (absolute below 1).
+    let simulate_diff = last_cosim
+        .iter()
+        .zip(last_py)
+        .map(|(a, b)| (a - b).abs() / a.abs().max(1.0))
+        .fold(0.0, f64::max);
 
     let mut t = String::new();
     let _ = writeln!(
@@ -423,6 +445,22 @@ pub fn run(ws: &Workspace, options: Options) -> Result<()> {
         kb_one / 1024.0,
         kb_all / 1024.0,
         (kb_all - kb_one) / 1024.0 / (cores.max(2) - 1) as f64
+    );
+    let r6 = simulate_py / simulate_cosim;
+    row(
+        &mut t,
+        "6 1 s simulate: fmpy.simulate_fmu / cosim's simulate",
+        format!("{simulate_cosim:.3} ms"),
+        format!("{simulate_py:.3} ms"),
+        r6,
+        "",
+        "",
+    );
+    let _ = writeln!(
+        t,
+        "  default experiment, all {} outputs recorded at {rows_cosim} points, in process, FMU \
+         unpacked once; last rows differ by {simulate_diff:.1e} (relative)",
+        last_cosim.len() - 1
     );
     print!("{t}");
     util::write_atomic(&out.join("table.txt"), t.as_bytes())?;
