@@ -33,12 +33,11 @@ use common::{fmu_path, out_dir, Figures};
 use controller::{IlcController, IlcSettings, PaperTrajectory, Trajectory};
 use cosim::importer::{Fmu, Instance, ValueType, VariableRefs};
 use cosim::master::{
-    arm_experiment, simulate, ArmIlcConfig, FmuSlave, Friction, IlcExperiment, Restart,
-    SimulationSpec, Slave, SlaveSetup,
+    arm_experiment, recorded_outputs, simulate, ArmIlcConfig, FmuSlave, Friction, IlcExperiment,
+    Restart, SimulationSpec, Slave, SlaveSetup,
 };
 use criterion::{BatchSize, Criterion};
 use ilcosim_tests::PlantSlave;
-use model_description::Causality;
 use plant_fmu::physics::{FrictionModel, Plant, PlantConfig};
 use std::convert::Infallible;
 use std::hint::black_box;
@@ -144,35 +143,16 @@ fn trivial_plant() -> Plant {
 /// `cosim simulate`'s run of `fmu` without the CSV: the default experiment, every Real
 /// output recorded at start and after each step. Returns the rows `[t, outputs...]`.
 fn simulate_default(fmu: &Fmu) -> Vec<Vec<f64>> {
-    let md = fmu.model_description();
-    let de = md.default_experiment.clone().unwrap_or_default();
-    let (start, stop) = (
-        de.start_time.unwrap_or(0.0),
-        de.stop_time.expect("a stop time"),
-    );
-    let outputs = md
-        .model_variables
-        .iter()
-        .filter(|v| v.causality == Causality::Output && ValueType::of(v.kind()) == ValueType::Real)
-        .map(|v| v.name.clone())
-        .collect();
+    let spec = SimulationSpec::for_fmu(fmu, None, None, None);
     let setup = SlaveSetup {
         inputs: Vec::new(),
-        outputs,
+        outputs: recorded_outputs(fmu),
         parameters: Vec::new(),
-        start_time: start,
-        stop_time: Some(stop),
+        start_time: spec.start,
+        stop_time: Some(spec.stop),
         restart: Restart::ResetAndInitialize,
     };
     let mut slave = FmuSlave::new(fmu, "simulate", setup).expect("set up the simulation");
-    let spec = SimulationSpec {
-        start,
-        stop,
-        step: de.step_size.expect("a step size"),
-        variable_step: fmu
-            .co_simulation()
-            .can_handle_variable_communication_step_size,
-    };
     let rows = simulate(&mut slave, None, &spec).expect("simulate");
     slave.instance_mut().terminate().expect("terminate");
     rows

@@ -6,10 +6,11 @@ use super::values::{finite, positive};
 use anyhow::Context;
 use clap::Args;
 use controller::atomic::write_atomically;
-use cosim::importer::{Fmu, ValueType};
-use cosim::master::{simulate, FmuSlave, InputTable, Restart, SimulationSpec, SlaveSetup};
+use cosim::importer::Fmu;
+use cosim::master::{
+    recorded_outputs, simulate, FmuSlave, InputTable, Restart, SimulationSpec, SlaveSetup,
+};
 use cosim::output::{write_result_csv, FMPY_SIGNIFICANT_DIGITS};
-use model_description::Causality;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -54,32 +55,9 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     let fmu =
         Fmu::open(&args.fmu).with_context(|| format!("cannot open FMU {}", args.fmu.display()))?;
     let md = fmu.model_description();
-    let de = md.default_experiment.clone().unwrap_or_default();
-    let start = args.start.or(de.start_time).unwrap_or(0.0);
-    let stop = args.stop.or(de.stop_time).unwrap_or(start + 1.0);
-    let step = args.step.or(de.step_size).unwrap_or((stop - start) / 500.0);
-    let spec = SimulationSpec {
-        start,
-        stop,
-        step,
-        variable_step: fmu
-            .co_simulation()
-            .can_handle_variable_communication_step_size,
-    };
+    let spec = SimulationSpec::for_fmu(&fmu, args.start, args.stop, args.step);
     spec.validate()?;
-    let outputs: Vec<String> = md
-        .model_variables
-        .iter()
-        .filter(|v| v.causality == Causality::Output)
-        .filter(|v| {
-            let real = ValueType::of(v.kind()) == ValueType::Real;
-            if !real {
-                log::warn!("output {} is not a Real and is not recorded", v.name);
-            }
-            real
-        })
-        .map(|v| v.name.clone())
-        .collect();
+    let outputs = recorded_outputs(&fmu);
     let parameters = args
         .params
         .iter()
@@ -92,8 +70,8 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
             .unwrap_or_default(),
         outputs: outputs.clone(),
         parameters,
-        start_time: start,
-        stop_time: Some(stop),
+        start_time: spec.start,
+        stop_time: Some(spec.stop),
         restart: Restart::ResetAndInitialize,
     };
     let mut slave = FmuSlave::new(&fmu, "simulate", setup).with_context(|| match &args.input {

@@ -8,6 +8,8 @@
 use super::error::MasterError;
 use super::input::InputTable;
 use super::slave::Slave;
+use crate::importer::{Fmu, ValueType};
+use model_description::Causality;
 
 /// Relative tolerance below which two communication points count as equal (FMPy's
 /// `isclose`).
@@ -28,6 +30,28 @@ pub struct SimulationSpec {
 }
 
 impl SimulationSpec {
+    /// The simulation of `fmu` that `cosim simulate` runs: `start`, `stop` and `step` where
+    /// given, else the FMU's DefaultExperiment, else start 0, stop start + 1 and step
+    /// (stop − start)/500; a shortened last step if the FMU can vary its step size. Not yet
+    /// validated.
+    pub fn for_fmu(fmu: &Fmu, start: Option<f64>, stop: Option<f64>, step: Option<f64>) -> Self {
+        let de = fmu
+            .model_description()
+            .default_experiment
+            .clone()
+            .unwrap_or_default();
+        let start = start.or(de.start_time).unwrap_or(0.0);
+        let stop = stop.or(de.stop_time).unwrap_or(start + 1.0);
+        Self {
+            start,
+            stop,
+            step: step.or(de.step_size).unwrap_or((stop - start) / 500.0),
+            variable_step: fmu
+                .co_simulation()
+                .can_handle_variable_communication_step_size,
+        }
+    }
+
     /// Checks the settings: finite, start < stop, 0 < h.
     pub fn validate(&self) -> Result<(), MasterError> {
         let bad = |name, value, reason| {
@@ -51,6 +75,24 @@ impl SimulationSpec {
         }
         Ok(())
     }
+}
+
+/// The Real outputs of `fmu` (causality output) in model-description order: what
+/// `cosim simulate` records. An output of another type is skipped with a warning.
+pub fn recorded_outputs(fmu: &Fmu) -> Vec<String> {
+    fmu.model_description()
+        .model_variables
+        .iter()
+        .filter(|v| v.causality == Causality::Output)
+        .filter(|v| {
+            let real = ValueType::of(v.kind()) == ValueType::Real;
+            if !real {
+                log::warn!("output {} is not a Real and is not recorded", v.name);
+            }
+            real
+        })
+        .map(|v| v.name.clone())
+        .collect()
 }
 
 /// FMPy's `isclose`: equal to within a relative 1e-9 (absolute 1e-9 near zero).
