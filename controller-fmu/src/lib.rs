@@ -3,9 +3,12 @@
 //!
 //! Inputs `q1` `q2` (rad), `dq1` `dq2` (rad/s); outputs `tau1` `tau2` (N.m), with direct
 //! feedthrough; parameters `kp1` `kp2` `kv1` `kv2` (feedback gains), `h` (step of the
-//! learned table) and `trajectory` (the reference q_d). The learned feedforward v is read at
-//! instantiation from `resources/memory.json` (a [`controller::TrialMemory`] as the
-//! controller crate saves it); without that file v = 0, i.e. pure PD + q̈_d.
+//! learned table) and `trajectory` (the reference q_d: `paper`, built in, or `csv`). The
+//! learned feedforward v is read at instantiation from `resources/memory.json` (a
+//! [`controller::TrialMemory`] as the controller crate saves it); without that file v = 0,
+//! i.e. pure PD + q̈_d. A sampled q_d is read from `resources/trajectory.csv` (columns
+//! `time,q1,q2`, interpolated as [`controller::CsvTrajectory`] does for `cosim ilc
+//! --trajectory`); an FMU with that file starts with `trajectory = csv`.
 //!
 //! # Output at time t
 //!
@@ -18,7 +21,7 @@
 //! ilc` trial that used this memory bit for bit.
 //!
 //! - [`variables`]: the variable table; [`description`]: modelDescription.xml and GUID;
-//! - [`resources`]: the `fmuResourceLocation` URI and the memory file;
+//! - [`resources`]: the `fmuResourceLocation` URI, the memory and trajectory files;
 //! - [`model`]: the [`fmi_export::Model`] glue, which exports the 34 C functions.
 
 pub mod description;

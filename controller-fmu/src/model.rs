@@ -1,11 +1,11 @@
 //! [`IlcControllerModel`]: the controller as an [`fmi_export::Model`], and the export of the
 //! 34 FMI 2.0 Co-Simulation functions for it.
 
-use crate::variables::{ControllerParams, Torques, PAPER_TRAJECTORY, VARIABLES};
+use crate::variables::{ControllerParams, Torques, CSV_TRAJECTORY, PAPER_TRAJECTORY, VARIABLES};
 use crate::{description, resources};
 use controller::{
-    Controller, IlcController, IlcSettings, LawKind, LearningLaw, PaperTrajectory, Trajectory,
-    TrialMemory, TrialRecord,
+    Controller, CsvTrajectory, IlcController, IlcSettings, LawKind, LearningLaw, PaperTrajectory,
+    Trajectory, TrialMemory, TrialRecord,
 };
 use fmi_export::snapshot::{Reader, Writer};
 use fmi_export::variables::Table;
@@ -13,11 +13,12 @@ use fmi_export::{CallResult, Failure, Model, Record, TIME_TOLERANCE};
 use model_description::ModelDescription;
 use std::sync::Arc;
 
-/// The controller of an FMU instance: the memory read at instantiation and the
-/// [`IlcController`] built from it and the parameters (at `fmi2ExitInitializationMode`, or
-/// on demand for output queries before).
+/// The controller of an FMU instance: the memory and the sampled trajectory read at
+/// instantiation and the [`IlcController`] built from them and the parameters (at
+/// `fmi2ExitInitializationMode`, or on demand for output queries before).
 pub struct IlcControllerModel {
     memory: Option<TrialMemory>,
+    sampled: Option<Arc<CsvTrajectory>>,
     controller: Option<IlcController>,
 }
 
@@ -46,10 +47,17 @@ impl IlcControllerModel {
     /// trajectory, run settings) with the feedback gains of `params`; a memory learned with
     /// other gains, trajectory or step is refused, naming the mismatch.
     fn build(&self, params: &ControllerParams) -> Result<IlcController, String> {
-        if params.trajectory != PAPER_TRAJECTORY {
-            return Err(format!("trajectory = {} is not known", params.trajectory));
-        }
-        let trajectory: Arc<dyn Trajectory> = Arc::new(PaperTrajectory::new());
+        let trajectory: Arc<dyn Trajectory> = match (params.trajectory, &self.sampled) {
+            (PAPER_TRAJECTORY, _) => Arc::new(PaperTrajectory::new()),
+            (CSV_TRAJECTORY, Some(sampled)) => sampled.clone(),
+            (CSV_TRAJECTORY, None) => {
+                return Err(format!(
+                    "trajectory = csv, but the FMU has no resources/{}",
+                    resources::TRAJECTORY_FILE
+                ))
+            }
+            (other, _) => return Err(format!("trajectory = {other} is not known")),
+        };
         let mut settings = match &self.memory {
             Some(memory) => {
                 let s = memory.settings();
@@ -107,14 +115,19 @@ impl Model for IlcControllerModel {
         description::guid()
     }
 
-    /// Reads `memory.json` from the resources (none: v = 0; no resource location: v = 0).
+    /// Reads `memory.json` (none: v = 0) and `trajectory.csv` (none: only the paper's
+    /// trajectory) from the resources; no resource location: neither.
     fn instantiate(resource_location: Option<&str>) -> Result<Self, String> {
-        let memory = resource_location
-            .map(resources::load_memory)
-            .transpose()?
-            .flatten();
+        let (memory, sampled) = match resource_location {
+            Some(uri) => (
+                resources::load_memory(uri)?,
+                resources::load_trajectory(uri)?.map(Arc::new),
+            ),
+            None => (None, None),
+        };
         Ok(Self {
             memory,
+            sampled,
             controller: None,
         })
     }
@@ -122,9 +135,17 @@ impl Model for IlcControllerModel {
     /// With a memory: its feedback gains and step (the settings it was learned with, which
     /// `cosim ilc --export-controller` also writes as the start values of the model
     /// description), so that the FMU replays the memory with no parameter set; without one,
-    /// [`ControllerParams::default`].
+    /// [`ControllerParams::default`]. The trajectory is `csv` if the FMU carries
+    /// `trajectory.csv` (also the start value the export writes), else `paper`.
     fn default_params(&self) -> ControllerParams {
-        let defaults = ControllerParams::default();
+        let defaults = ControllerParams {
+            trajectory: if self.sampled.is_some() {
+                CSV_TRAJECTORY
+            } else {
+                PAPER_TRAJECTORY
+            },
+            ..ControllerParams::default()
+        };
         let Some(memory) = &self.memory else {
             return defaults;
         };

@@ -1,11 +1,14 @@
 //! The FMU's resources: the `fmuResourceLocation` URI as a directory, and the learned
-//! memory in it.
+//! memory and the sampled reference trajectory in it.
 
-use controller::TrialMemory;
+use controller::{CsvTrajectory, Trajectory, TrialMemory};
 use std::path::PathBuf;
 
 /// Name of the learned memory in the resources directory.
 pub const MEMORY_FILE: &str = "memory.json";
+
+/// Name of the sampled reference trajectory in the resources directory.
+pub const TRAJECTORY_FILE: &str = "trajectory.csv";
 
 /// The directory of a `file:` URI (`file:///abs/path`, `file:/abs/path` or
 /// `file://localhost/abs/path`), with `%XX` escapes decoded. Other schemes and hosts, bad
@@ -51,16 +54,35 @@ pub fn directory_of(uri: &str) -> Result<PathBuf, String> {
         .map_err(|_| bad("the decoded path is not UTF-8"))
 }
 
+/// The file `name` in the resources at `uri`, or `None` if there is no such file.
+fn resource(uri: &str, name: &str) -> Result<Option<PathBuf>, String> {
+    let path = directory_of(uri)?.join(name);
+    Ok(path.exists().then_some(path))
+}
+
 /// The memory in the resources at `uri`: `None` if the directory has no `memory.json`
 /// (v = 0), an error naming the file if it is unreadable or invalid.
 pub fn load_memory(uri: &str) -> Result<Option<TrialMemory>, String> {
-    let path = directory_of(uri)?.join(MEMORY_FILE);
-    if !path.exists() {
+    resource(uri, MEMORY_FILE)?
+        .map(|path| TrialMemory::load(&path).map_err(|e| format!("{}: {e}", path.display())))
+        .transpose()
+}
+
+/// The trajectory in the resources at `uri`: `None` if the directory has no
+/// `trajectory.csv`, an error naming the file if it is unreadable, invalid or not of two
+/// joints.
+pub fn load_trajectory(uri: &str) -> Result<Option<CsvTrajectory>, String> {
+    let Some(path) = resource(uri, TRAJECTORY_FILE)? else {
         return Ok(None);
+    };
+    let trajectory = CsvTrajectory::from_path(&path).map_err(|e| e.to_string())?;
+    match trajectory.n_joints() {
+        2 => Ok(Some(trajectory)),
+        n => Err(format!(
+            "{}: {n} joint(s) (q1 ... q{n}); the controller has two",
+            path.display()
+        )),
     }
-    TrialMemory::load(&path)
-        .map(Some)
-        .map_err(|e| format!("{}: {e}", path.display()))
 }
 
 #[cfg(test)]

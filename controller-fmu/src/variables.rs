@@ -32,6 +32,9 @@ impl Default for ControllerParams {
 /// Item value of the paper's trajectory.
 pub const PAPER_TRAJECTORY: i32 = 1;
 
+/// Item value of the trajectory sampled in the FMU's `resources/trajectory.csv`.
+pub const CSV_TRAJECTORY: i32 = 2;
+
 /// The outputs: commanded torques τ \[N·m\].
 pub type Torques = [f64; 2];
 
@@ -55,11 +58,20 @@ pub static UNITS: [&UnitSpec; 6] = [&RAD, &RAD_PER_S, &N_M, &N_M_PER_RAD, &N_M_S
 pub static TRAJECTORY_TYPE: EnumType = EnumType {
     name: "Trajectory",
     description: "Reference trajectory q_d(t) of both joints",
-    items: &[EnumItem {
-        name: "paper",
-        value: PAPER_TRAJECTORY,
-        description: "q_d = [-cos 2 pi t, cos 2 pi t] on [0, 1] s (the paper's sinusoid)",
-    }],
+    items: &[
+        EnumItem {
+            name: "paper",
+            value: PAPER_TRAJECTORY,
+            description: "q_d = [-cos 2 pi t, cos 2 pi t] on [0, 1] s (the paper's sinusoid)",
+        },
+        EnumItem {
+            name: "csv",
+            value: CSV_TRAJECTORY,
+            description: "q_d sampled in resources/trajectory.csv (columns time,q1,q2), \
+                          interpolated by not-a-knot cubic splines, as cosim ilc --trajectory \
+                          reads it; only in FMUs that carry that file",
+        },
+    ],
 };
 
 /// A variable of the table.

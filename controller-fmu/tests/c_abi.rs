@@ -1,7 +1,8 @@
 //! IlcController through the C ABI: its torques equal `controller::IlcController::step`
 //! bitwise for the same inputs and memory, when stepped like an importer does (t += h);
-//! pure PD + q̈_d without a memory (checked against the formula); mismatching gains,
-//! off-grid times and bad resources are refused with a message.
+//! pure PD + q̈_d without a memory (checked against the formula), also on a trajectory from
+//! `resources/trajectory.csv` (a sampled cubic, which the splines reproduce exactly);
+//! mismatching gains, off-grid times and bad resources are refused with a message.
 
 mod support;
 
@@ -183,4 +184,120 @@ fn with_a_memory_the_start_values_are_its_gains_and_step() {
         .step(3, 3.0 * h, &y[..2], &y[2..], &mut expected)
         .unwrap();
     assert_eq!(fmu.get(&["tau1", "tau2"]).unwrap(), expected);
+}
+
+/// Coefficients a, b, c, d of q_d,j(t) = a + b t + c t² + d t³ per joint: a not-a-knot cubic
+/// spline through samples of a cubic is that cubic, so the FMU's q_d, q̇_d and q̈_d are known
+/// in closed form.
+const CUBIC: [[f64; 4]; 2] = [[-1.0, 0.5, -2.0, 1.5], [1.0, -0.25, 3.0, -2.0]];
+
+/// q_d,j, q̇_d,j, q̈_d,j of [`CUBIC`] at `t`.
+fn cubic(j: usize, t: f64) -> [f64; 3] {
+    let [a, b, c, d] = CUBIC[j];
+    [
+        a + t * (b + t * (c + t * d)),
+        b + t * (2.0 * c + 3.0 * d * t),
+        2.0 * c + 6.0 * d * t,
+    ]
+}
+
+/// A directory with `trajectory.csv` holding [`CUBIC`] at uneven times on [0, 1] s.
+fn cubic_resources() -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    let mut csv = String::from("time,q1,q2\n");
+    for t in [0.0, 0.1, 0.25, 0.4, 0.6, 0.75, 0.9, 1.0] {
+        csv += &format!("{t:?},{:?},{:?}\n", cubic(0, t)[0], cubic(1, t)[0]);
+    }
+    std::fs::write(dir.path().join("trajectory.csv"), csv).unwrap();
+    dir
+}
+
+#[test]
+fn a_trajectory_in_the_resources_is_the_default_and_is_followed() {
+    let dir = cubic_resources();
+    let fmu = Fmu::new(Some(&file_uri(dir.path()))).expect("instantiate");
+    assert_eq!(fmu.initialize(), OK);
+    assert_eq!(fmu.get_integer("trajectory"), Ok(2), "csv is the start");
+    let (kp, kv) = ([160.0, 80.0], [80.0, 40.0]);
+    let mut t = 0.0;
+    let steps = 1000;
+    for k in 0..=steps {
+        let t_k = k as f64 * H;
+        let y = measured(t_k);
+        assert_eq!(fmu.set(&IO, &y), OK);
+        let tau = fmu.get(&["tau1", "tau2"]).unwrap();
+        for j in 0..2 {
+            let [q, dq, ddq] = cubic(j, t_k);
+            let expected = ddq + kp[j] * (q - y[j]) + kv[j] * (dq - y[2 + j]);
+            // Rounding of the spline's coefficients, amplified by Kp: far below 1e-9 N·m.
+            assert!((tau[j] - expected).abs() <= 1e-9, "k {k} j {j}: {tau:?}");
+        }
+        if k < steps {
+            assert_eq!(fmu.step(t, H), OK);
+            t += H;
+        }
+    }
+    assert_eq!(fmu.step(t, H), OK);
+    assert_eq!(fmu.get(&["tau1"]), Err(ERROR), "past the trajectory's end");
+}
+
+#[test]
+fn a_memory_learned_on_another_trajectory_is_refused() {
+    let dir = cubic_resources();
+    memory().save(&dir.path().join("memory.json")).unwrap();
+    let fmu = Fmu::new(Some(&file_uri(dir.path()))).unwrap();
+    assert_eq!(fmu.initialize(), ERROR);
+    let messages = fmu.messages();
+    assert!(
+        messages
+            .iter()
+            .any(|m| m.contains("trajectory") && m.contains("memory.json")),
+        "{messages:?}"
+    );
+    // The paper's trajectory, which the memory was learned on, is still selectable.
+    let fmu = Fmu::new(Some(&file_uri(dir.path()))).unwrap();
+    assert_eq!(fmu.set_integer("trajectory", 1), OK);
+    assert_eq!(fmu.initialize(), OK);
+}
+
+#[test]
+fn the_csv_trajectory_needs_its_file_with_two_joints() {
+    let fmu = Fmu::new(None).unwrap();
+    assert_eq!(fmu.initialize(), OK);
+    assert_eq!(fmu.get_integer("trajectory"), Ok(1), "paper is the start");
+    let fmu = Fmu::new(None).unwrap();
+    assert_eq!(fmu.set_integer("trajectory", 3), ERROR, "no such item");
+    let fmu = Fmu::new(None).unwrap();
+    assert_eq!(fmu.set_integer("trajectory", 2), OK);
+    assert_eq!(fmu.initialize(), ERROR);
+    let messages = fmu.messages();
+    assert!(
+        messages
+            .iter()
+            .any(|m| m.contains("no resources/trajectory.csv")),
+        "{messages:?}"
+    );
+
+    let dir = tempfile::tempdir().unwrap();
+    let three = "time,q1,q2,q3\n0,0,0,0\n1,1,1,1\n2,4,4,4\n3,9,9,9\n";
+    std::fs::write(dir.path().join("trajectory.csv"), three).unwrap();
+    let messages = Fmu::new(Some(&file_uri(dir.path())))
+        .err()
+        .expect("refused");
+    assert!(
+        messages
+            .iter()
+            .any(|m| m.contains("trajectory.csv") && m.contains("3 joint(s)")),
+        "{messages:?}"
+    );
+    std::fs::write(dir.path().join("trajectory.csv"), "time,q1,q2\n0,x,0\n").unwrap();
+    let messages = Fmu::new(Some(&file_uri(dir.path())))
+        .err()
+        .expect("refused");
+    assert!(
+        messages
+            .iter()
+            .any(|m| m.contains("trajectory.csv") && m.contains("not a number")),
+        "{messages:?}"
+    );
 }

@@ -11,7 +11,9 @@ A 5-trial stribeck run exports IlcController.fmu with the feedforward its last t
   evaluated independently from the exported memory.json, and the delayed loop tracks worse;
 - the exported FMU passes FMPy's validation and carries the run's settings as start values;
 - a resumed run and a run stopped by SIGINT export the memory their last trial ran with;
-- a bad template and an unwritable target are refused, naming the problem, before any trial.
+- a run on a CSV trajectory exports a controller that carries it and reproduces that run;
+- a bad template, an unwritable target and a trajectory the controller FMU cannot follow are
+  refused, naming the problem, before any trial.
 
 Needs ILCOSIM_COSIM, ILCOSIM_FMU and ILCOSIM_CONTROLLER_FMU (set by `cargo xtask test`).
 """
@@ -21,6 +23,7 @@ import json
 import math
 import os
 import pathlib
+import re
 import shutil
 import signal
 import subprocess
@@ -31,6 +34,7 @@ import numpy as np
 import pytest
 from fmpy import read_model_description
 from fmpy.validation import validate_fmu
+from scipy.interpolate import CubicSpline
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
 SSD = REPO / "examples" / "ilc_system.ssd"
@@ -278,16 +282,108 @@ def test_a_run_stopped_by_sigint_exports_its_last_completed_trial(exported, tmp_
     assert error_l1(read_columns(out), n) == pytest.approx(float(rows[-1]["error_l1"]), rel=1e-9)
 
 
-def test_a_trajectory_the_controller_fmu_does_not_know_is_refused_before_any_trial(exported,
-                                                                                   tmp_path):
-    t = [k / 100 for k in range(101)]
+def sampled_trajectory(path):
+    """Writes a q_d other than the paper's to `path` at t = k/100: the paper's sinusoids bent by
+    0.3 sin^2(pi t) and -0.2 sin^2(2 pi t), which keep q_d(0) = (-1, 1) (the system's start) and
+    q_d(1); returns the sample times and values (per joint)."""
+    t = np.array([k / 100 for k in range(101)])
+    q = (-np.cos(OMEGA * t) + 0.3 * np.sin(math.pi * t) ** 2,
+         np.cos(OMEGA * t) - 0.2 * np.sin(OMEGA * t) ** 2)
+    path.write_text("time,q1,q2\n" + "".join(
+        f"{float(t[k])!r},{float(q[0][k])!r},{float(q[1][k])!r}\n" for k in range(len(t))))
+    return t, q
+
+
+def set_start(ssd_text, name, value):
+    """`ssd_text` with the Real start value of the plant parameter `name` replaced."""
+    pattern = re.compile(rf'(name="{name}"><ssv:Real value=")[^"]*(")')
+    assert pattern.search(ssd_text), name
+    return pattern.sub(lambda m: m.group(1) + repr(value) + m.group(2), ssd_text)
+
+
+def test_a_controller_learned_on_a_csv_trajectory_carries_it_and_reproduces_the_last_trial(
+        exported, tmp_path):
+    """`--trajectory FILE` with `--export-controller`: the FMU carries FILE byte for byte as
+    resources/trajectory.csv and starts with trajectory = csv; in closed loop (gauss-seidel) it
+    reproduces the run's last error_l1, computed here against scipy's not-a-knot cubic spline
+    through the samples (the interpolation `cosim ilc --trajectory` documents)."""
     trajectory = tmp_path / "q_d.csv"
-    trajectory.write_text("time,q1,q2\n" + "".join(
-        f"{x!r},{-math.cos(OMEGA * x)!r},{math.cos(OMEGA * x)!r}\n" for x in t))
-    out = tmp_path / "results"
-    done = run(exported["cosim"], "ilc", "--fmu", exported["arm"], "--trials", 1,
-               "--trajectory", trajectory, "--out", out, "--controller-template",
-               exported["template"], "--export-controller", tmp_path / "x.fmu")
-    assert done.returncode != 0
-    assert "the controller FMU knows only the paper's trajectory" in done.stderr, done.stderr
-    assert not (out / "summary.csv").exists(), "no trial ran"
+    t, q = sampled_trajectory(trajectory)
+    splines = [CubicSpline(t, q[j], bc_type="not-a-knot") for j in range(2)]
+    system = tmp_path / "system"
+    shutil.copytree(exported["system"], system)
+    target = system / "resources" / "IlcController.fmu"
+    target.unlink()
+    results = tmp_path / "results"
+    trials = 3
+    done = run(exported["cosim"], "ilc", "--fmu", exported["arm"], "--friction", "stribeck",
+               "--trials", trials, "--trajectory", trajectory, "--out", results,
+               "--controller-template", exported["template"], "--export-controller", target)
+    assert done.returncode == 0, done.stderr
+    with zipfile.ZipFile(target) as archive:
+        assert archive.read("resources/trajectory.csv") == trajectory.read_bytes()
+    description = read_model_description(str(target))
+    variable = next(v for v in description.modelVariables if v.name == "trajectory")
+    items = {item.name: int(item.value) for item in variable.declaredType.items}
+    assert int(variable.start) == items["csv"]
+
+    # The system starts the plant on q_d(0) and the spline's dq_d(0) (what cosim ilc does).
+    ssd = system / "ilc_system.ssd"
+    text = ssd.read_text()
+    for j in range(2):
+        text = set_start(text, f"q{j + 1}_0", float(splines[j](0.0)))
+        text = set_start(text, f"dq{j + 1}_0", float(splines[j](0.0, 1)))
+    ssd.write_text(text)
+    out = tmp_path / "gs.csv"
+    done = run(exported["cosim"], "run", ssd, "--algorithm", "gauss-seidel", "--digits", "17",
+               "--out", out)
+    assert done.returncode == 0, done.stderr
+    result = read_columns(out)
+    n = int(round(1.0 / H)) + 1
+    t_k = np.arange(n) * H
+    sampled = sum(float(np.sum(np.abs(splines[j](t_k) - result[f"plant.q{j + 1}"][:n]) * H))
+                  for j in range(2))
+    rows = summary_rows(results / "summary.csv")
+    assert len(rows) == trials
+    assert sampled == pytest.approx(float(rows[-1]["error_l1"]), rel=1e-9)
+    # The controller followed the sampled q_d: its torques are the law with scipy's spline
+    # q_d, dq_d, ddq_d and the exported feedforward (the paper's ddq_d alone differs by up
+    # to ~10 N.m from the spline's here).
+    v = exported_memory(target)["feedforward"]
+    q, dq = ([result[f"plant.{x}{j + 1}"][:n] for j in range(2)] for x in ("q", "dq"))
+    for j in range(2):
+        expected = (np.asarray(v[j][:n]) + splines[j](t_k, 2)
+                    + KP[j] * (splines[j](t_k) - q[j]) + KV[j] * (splines[j](t_k, 1) - dq[j]))
+        np.testing.assert_allclose(result[f"controller.tau{j + 1}"][:n], expected, rtol=1e-12,
+                                   atol=1e-9, err_msg=f"tau{j + 1}")
+
+
+def test_an_export_the_controller_fmu_cannot_follow_is_refused_before_any_trial(exported,
+                                                                                 tmp_path):
+    """A CSV trajectory of three joints, and a template of a version without the `csv`
+    trajectory item: refused, naming the problem, before any trial."""
+    t = [k / 10 for k in range(11)]
+    three = tmp_path / "three.csv"
+    three.write_text("time,q1,q2,q3\n" + "".join(f"{x!r},-1,1,{x!r}\n" for x in t))
+    two = tmp_path / "two.csv"
+    sampled_trajectory(two)
+    old = tmp_path / "old.fmu"
+    with zipfile.ZipFile(exported["template"]) as src, zipfile.ZipFile(old, "w") as dst:
+        for entry in src.infolist():
+            data = src.read(entry)
+            if entry.filename == "modelDescription.xml":
+                xml = data.decode()
+                dropped = re.sub(r'<Item name="csv"[^>]*/>', "", xml)
+                assert dropped != xml, "the template has the csv item"
+                data = dropped.encode()
+            dst.writestr(entry, data)
+    for trajectory, template, message in [
+            (three, exported["template"], "3 joint(s); the controller FMU has two"),
+            (two, old, "has no item `csv`")]:
+        out = tmp_path / "results"
+        done = run(exported["cosim"], "ilc", "--fmu", exported["arm"], "--trials", 1,
+                   "--trajectory", trajectory, "--out", out, "--controller-template", template,
+                   "--export-controller", tmp_path / "x.fmu")
+        assert done.returncode != 0
+        assert message in done.stderr, done.stderr
+        assert not (out / "summary.csv").exists(), "no trial ran"

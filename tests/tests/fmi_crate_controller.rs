@@ -6,7 +6,9 @@
 //! the same binary with the same arguments; the only importer-dependent input is the time
 //! t, which both accumulate as t += h. Needs `ILCOSIM_CONTROLLER_FMU`.
 
-use controller::{IlcController, IlcSettings, PaperTrajectory, Trajectory, TrialMemory};
+use controller::{
+    CsvTrajectory, IlcController, IlcSettings, PaperTrajectory, Trajectory, TrialMemory,
+};
 use cosim::export::ControllerExport;
 use cosim::importer::{Fmu, ValueType};
 use fmi::fmi2::import::Fmi2Import;
@@ -116,7 +118,8 @@ fn fmi_crate_and_cosim_importer_give_the_same_torques_of_an_exported_controller(
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("Exported.fmu");
     let (memory, settings) = memory();
-    let export = ControllerExport::prepare(&template, &path, &PaperTrajectory::new()).unwrap();
+    let export =
+        ControllerExport::prepare(&template, &path, &PaperTrajectory::new(), None).unwrap();
     export.write(&memory).unwrap();
     let steps = memory.samples() - 1;
 
@@ -135,4 +138,44 @@ fn fmi_crate_and_cosim_importer_give_the_same_torques_of_an_exported_controller(
     let v0 = [memory.feedforward(0)[0], memory.feedforward(1)[0]];
     assert!((tau0[0] - (v0[0] + w2)).abs() < 1e-12, "{tau0:?}");
     assert!((tau0[1] - (v0[1] - w2)).abs() < 1e-12, "{tau0:?}");
+}
+
+#[test]
+fn an_export_refuses_a_trajectory_it_cannot_carry() {
+    let Some(template) = controller_fmu_or_skip("an_export_refuses_a_trajectory_it_cannot_carry")
+    else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let target = dir.path().join("Exported.fmu");
+    let file = dir.path().join("q_d.csv");
+    std::fs::write(
+        &file,
+        "time,q1,q2\n0,-1,1\n0.5,0,0\n0.75,0.5,-0.5\n1,-1,1\n",
+    )
+    .unwrap();
+    let read = CsvTrajectory::from_path(&file).unwrap();
+    let message = |file: Option<&Path>| {
+        ControllerExport::prepare(&template, &target, &read, file)
+            .unwrap_err()
+            .to_string()
+    };
+    // A sampled trajectory without the file it came from: the FMU has only the paper's.
+    assert!(
+        message(None).contains("no CSV file was given"),
+        "{}",
+        message(None)
+    );
+    // The file no longer holds what the run read.
+    std::fs::write(
+        &file,
+        "time,q1,q2\n0,-1,1\n0.5,0,0\n0.75,0.5,-0.4\n1,-1,1\n",
+    )
+    .unwrap();
+    let changed = message(Some(&file));
+    assert!(
+        changed.contains("changed since the run read it"),
+        "{changed}"
+    );
+    assert!(!target.exists(), "nothing written");
 }

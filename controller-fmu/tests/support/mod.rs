@@ -114,6 +114,26 @@ impl Fmu {
         }
     }
 
+    /// fmi2GetInteger of one named variable (an Enumeration).
+    pub fn get_integer(&self, name: &str) -> Result<i32, fmi2Status> {
+        let vr = Self::vr(name);
+        let mut out = 0;
+        // SAFETY: one value reference and one value.
+        let status = unsafe { ilc_controller_fmu::model::fmi2GetInteger(self.c, &vr, 1, &mut out) };
+        if status == OK {
+            Ok(out)
+        } else {
+            Err(status)
+        }
+    }
+
+    /// fmi2SetInteger of one named variable (an Enumeration).
+    pub fn set_integer(&self, name: &str, value: i32) -> fmi2Status {
+        let vr = Self::vr(name);
+        // SAFETY: one value reference and one value.
+        unsafe { ilc_controller_fmu::model::fmi2SetInteger(self.c, &vr, 1, &value) }
+    }
+
     /// Setup, enter and exit initialization; the status of the exit.
     pub fn initialize(&self) -> fmi2Status {
         // SAFETY: a live instance.

@@ -40,6 +40,16 @@ impl CsvTrajectory {
     /// a row with the wrong number of fields, a first time other than 0, non-increasing time,
     /// fewer than 4 rows.
     pub fn from_path(path: &Path) -> Result<Self> {
+        let file = std::fs::File::open(path).map_err(|source| ControllerError::Read {
+            path: path.to_owned(),
+            source,
+        })?;
+        Self::from_reader(path, file)
+    }
+
+    /// Reads and validates CSV content from `reader`, as [`CsvTrajectory::from_path`] does;
+    /// `path` names the content in errors.
+    pub fn from_reader(path: &Path, reader: impl std::io::Read) -> Result<Self> {
         let fail = |line: Option<u64>, reason: String| ControllerError::Csv {
             path: path.to_owned(),
             line,
@@ -47,14 +57,7 @@ impl CsvTrajectory {
         };
         let mut reader = csv::ReaderBuilder::new()
             .trim(csv::Trim::All)
-            .from_path(path)
-            .map_err(|e| match e.into_kind() {
-                csv::ErrorKind::Io(source) => ControllerError::Read {
-                    path: path.to_owned(),
-                    source,
-                },
-                other => fail(None, format!("{other:?}")),
-            })?;
+            .from_reader(reader);
         let csv_error = |e: csv::Error| {
             let line = e.position().map(csv::Position::line);
             fail(line, e.to_string())

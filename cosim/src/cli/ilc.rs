@@ -78,10 +78,12 @@ pub struct IlcArgs {
     /// closed loop with the plant (examples/ilc_system.ssd, gauss-seidel) it reproduces the
     /// last row of summary.csv. The memory after the last update (DIR/memory.json) would
     /// control the next, unmeasured trial: to export that one, resume with --trials N+1.
+    /// With --trajectory, the FMU carries that CSV file as resources/trajectory.csv.
     #[arg(long, value_name = "FILE.fmu")]
     export_controller: Option<PathBuf>,
     /// The IlcController.fmu that --export-controller copies (its binaries and
-    /// documentation), replacing resources/memory.json and the start values.
+    /// documentation), replacing resources/memory.json, resources/trajectory.csv and the
+    /// start values.
     #[arg(
         long,
         value_name = "FMU",
@@ -163,7 +165,14 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
     let export = args
         .export_controller
         .as_deref()
-        .map(|target| ControllerExport::prepare(&args.controller_template, target, &*trajectory))
+        .map(|target| {
+            ControllerExport::prepare(
+                &args.controller_template,
+                target,
+                &*trajectory,
+                args.trajectory.as_deref(),
+            )
+        })
         .transpose()?;
     let fmu =
         Fmu::open(&args.fmu).with_context(|| format!("cannot open FMU {}", args.fmu.display()))?;

@@ -5,12 +5,16 @@
 //!
 //! - `resources/memory.json`: the [`TrialMemory`] to replay, which the controller FMU reads at
 //!   instantiation;
+//! - `resources/trajectory.csv`, for a run with `--trajectory FILE`: that file, byte for
+//!   byte, which the controller FMU reads at instantiation and interpolates as the run did
+//!   (the same [`CsvTrajectory`]); a run on the paper's trajectory has none (the template's,
+//!   if any, is dropped);
 //! - `modelDescription.xml`: the template's, with the start values of the parameters `kp1`
-//!   `kp2` `kv1` `kv2` (feedback gains) and `h` (step of the table), and the
-//!   `DefaultExperiment` step size, set from the memory's settings. The controller FMU takes
-//!   the same values from the memory as its defaults, so the exported FMU reproduces the run
-//!   with no parameter set. The GUID stays the template's: it identifies the binary, which
-//!   checks it at `fmi2Instantiate`.
+//!   `kp2` `kv1` `kv2` (feedback gains), `h` (step of the table) and `trajectory` (`csv` or
+//!   `paper`), and the `DefaultExperiment` step size, set from the run. The controller FMU
+//!   takes the same values from the memory and its resources as its defaults, so the exported
+//!   FMU reproduces the run with no parameter set. The GUID stays the template's: it
+//!   identifies the binary, which checks it at `fmi2Instantiate`.
 //!
 //! Every other entry (binaries, documentation) is copied unchanged (raw, without
 //! recompressing), and the archive is written atomically.
@@ -29,7 +33,7 @@
 //! completed (the last row of `summary.csv`); a run that completes no trial (e.g. resumed
 //! with `--trials` already reached) exports nothing and is an error.
 
-use controller::{PaperTrajectory, Trajectory, TrialMemory};
+use controller::{CsvTrajectory, PaperTrajectory, Trajectory, TrialMemory};
 use model_description::{DefaultExperiment, ModelDescription, VariableType};
 use std::io::{Cursor, Read, Write};
 use std::path::{Path, PathBuf};
@@ -42,8 +46,14 @@ pub const MODEL_IDENTIFIER: &str = "IlcController";
 /// The learned memory inside the FMU (as the controller FMU reads it).
 pub const MEMORY_ENTRY: &str = "resources/memory.json";
 
+/// The sampled reference trajectory inside the FMU (as the controller FMU reads it).
+pub const TRAJECTORY_ENTRY: &str = "resources/trajectory.csv";
+
 /// The model description inside the FMU.
 const DESCRIPTION_ENTRY: &str = "modelDescription.xml";
+
+/// The Enumeration parameter selecting the reference trajectory.
+const TRAJECTORY_PARAMETER: &str = "trajectory";
 
 /// The largest modelDescription.xml read from a template (the real one is about 10 kB).
 const MAX_DESCRIPTION_BYTES: u64 = 16 << 20;
@@ -77,25 +87,36 @@ pub enum ExportError {
     },
 }
 
-/// A checked `IlcController.fmu` template and the target of the export.
+/// A checked `IlcController.fmu` template, the run's trajectory as the FMU is to know it,
+/// and the target of the export.
 #[derive(Debug)]
 pub struct ControllerExport {
     template: PathBuf,
     archive: Vec<u8>,
     description: ModelDescription,
+    /// The start value of `trajectory`: the template's item `paper` or `csv`.
+    trajectory_item: i32,
+    /// The content of `resources/trajectory.csv`, for a sampled trajectory.
+    trajectory_csv: Option<Vec<u8>>,
     target: PathBuf,
 }
 
 impl ControllerExport {
     /// Reads and checks the template (a zip with a valid modelDescription.xml whose
     /// Co-Simulation modelIdentifier is `IlcController` and which has the parameters
-    /// `kp1` … `h` and `trajectory`), checks that the reference trajectory is one the
-    /// controller FMU knows (the paper's) and that `target`'s directory exists and is
-    /// writable; all before a run, so that a long run does not end in an error.
+    /// `kp1` … `h` and `trajectory`), checks that the controller FMU can follow the run's
+    /// `trajectory` and that `target`'s directory exists and is writable; all before a run,
+    /// so that a long run does not end in an error.
+    ///
+    /// `trajectory_file` is the CSV file `trajectory` was read from (`None`: the trajectory
+    /// must be the paper's, which the FMU has built in). The file is read now, and must still
+    /// hold `trajectory` (the same [`Trajectory::id`]) with two joints, and the template must
+    /// know the item `csv`.
     pub fn prepare(
         template: &Path,
         target: &Path,
         trajectory: &dyn Trajectory,
+        trajectory_file: Option<&Path>,
     ) -> Result<Self, ExportError> {
         let bad = |reason: String| ExportError::Template {
             path: template.to_owned(),
@@ -125,21 +146,30 @@ impl ControllerExport {
                  `cargo xtask fmu` builds it"
             )));
         }
-        for name in PARAMETERS.iter().chain(&["trajectory"]) {
+        for name in PARAMETERS.iter().chain(&[TRAJECTORY_PARAMETER]) {
             if description.variable(name).is_none() {
                 return Err(bad(format!(
                     "no parameter `{name}` (an IlcController FMU of another version?)"
                 )));
             }
         }
-        let paper = PaperTrajectory::new().id();
-        if trajectory.id() != paper {
-            return Err(ExportError::Memory(format!(
-                "the controller FMU knows only the paper's trajectory ({paper}), this run \
-                 follows {}",
-                trajectory.id()
-            )));
-        }
+        let trajectory_csv = trajectory_file
+            .map(|file| sampled_trajectory(file, trajectory))
+            .transpose()?;
+        let item = if trajectory_csv.is_some() {
+            "csv"
+        } else {
+            let paper = PaperTrajectory::new().id();
+            if trajectory.id() != paper {
+                return Err(ExportError::Memory(format!(
+                    "the controller FMU has only the paper's trajectory ({paper}) built in; \
+                     this run follows {}, and no CSV file was given for it",
+                    trajectory.id()
+                )));
+            }
+            "paper"
+        };
+        let trajectory_item = trajectory_item(&description, item).map_err(bad)?;
         if target.is_dir() {
             return Err(ExportError::Target {
                 path: target.to_owned(),
@@ -161,6 +191,8 @@ impl ControllerExport {
             template: template.to_owned(),
             archive,
             description,
+            trajectory_item,
+            trajectory_csv,
             target: target.to_owned(),
         })
     }
@@ -200,6 +232,14 @@ impl ControllerExport {
                 }
             }
         }
+        let variable = description
+            .model_variables
+            .iter_mut()
+            .find(|v| v.name == TRAJECTORY_PARAMETER)
+            .expect("checked in prepare");
+        if let VariableType::Enumeration(enumeration) = &mut variable.ty {
+            enumeration.start = Some(self.trajectory_item);
+        }
         let experiment = description
             .default_experiment
             .get_or_insert_with(DefaultExperiment::default);
@@ -237,14 +277,19 @@ impl ControllerExport {
                     out.write_all(xml.as_bytes())
                         .map_err(|e| template(e.to_string()))?;
                 }
-                // Replaced by the memory below.
-                MEMORY_ENTRY => {}
+                // Replaced by the run's memory and trajectory below.
+                MEMORY_ENTRY | TRAJECTORY_ENTRY => {}
                 _ => out.raw_copy_file(entry).map_err(zip_error)?,
             }
         }
         out.start_file(MEMORY_ENTRY, deflated).map_err(zip_error)?;
         out.write_all(&json).map_err(|e| template(e.to_string()))?;
         out.write_all(b"\n").map_err(|e| template(e.to_string()))?;
+        if let Some(csv) = &self.trajectory_csv {
+            out.start_file(TRAJECTORY_ENTRY, deflated)
+                .map_err(zip_error)?;
+            out.write_all(csv).map_err(|e| template(e.to_string()))?;
+        }
         Ok(out.finish().map_err(zip_error)?.into_inner())
     }
 }
@@ -262,4 +307,51 @@ fn start_values(memory: &TrialMemory) -> Result<[f64; 5], ExportError> {
             memory.n_joints()
         ))),
     }
+}
+
+/// The content of `file`, checked to hold `trajectory` (as the run read it) with the
+/// controller FMU's two joints.
+fn sampled_trajectory(file: &Path, trajectory: &dyn Trajectory) -> Result<Vec<u8>, ExportError> {
+    let bad =
+        |reason: String| ExportError::Memory(format!("trajectory {}: {reason}", file.display()));
+    let bytes = std::fs::read(file).map_err(|e| bad(format!("cannot read it: {e}")))?;
+    let read =
+        CsvTrajectory::from_reader(file, bytes.as_slice()).map_err(|e| bad(e.to_string()))?;
+    if read.id() != trajectory.id() {
+        return Err(bad(format!(
+            "it changed since the run read it (now {}, the run follows {})",
+            read.id(),
+            trajectory.id()
+        )));
+    }
+    if read.n_joints() != 2 {
+        return Err(bad(format!(
+            "{} joint(s); the controller FMU has two",
+            read.n_joints()
+        )));
+    }
+    Ok(bytes)
+}
+
+/// The value of the item `name` of the template's `trajectory` Enumeration.
+fn trajectory_item(description: &ModelDescription, name: &str) -> Result<i32, String> {
+    let variable = description
+        .variable(TRAJECTORY_PARAMETER)
+        .ok_or_else(|| format!("no parameter `{TRAJECTORY_PARAMETER}`"))?;
+    let VariableType::Enumeration(enumeration) = &variable.ty else {
+        return Err(format!(
+            "parameter `{TRAJECTORY_PARAMETER}` is {}, not Enumeration",
+            variable.ty.kind()
+        ));
+    };
+    description
+        .enumeration_type(&enumeration.declared_type)
+        .and_then(|ty| ty.item_by_name(name))
+        .map(|item| item.value)
+        .ok_or_else(|| {
+            format!(
+                "its `{TRAJECTORY_PARAMETER}` has no item `{name}` (an IlcController FMU of \
+                 another version?)"
+            )
+        })
 }
