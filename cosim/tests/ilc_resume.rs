@@ -145,3 +145,50 @@ fn killed_or_interrupted_runs_resume_to_the_uninterrupted_result() {
     run_to_end(ilc(&fmu, &stopped, Some(&stopped.join("memory.json"))));
     same_results(&whole, &stopped);
 }
+
+/// The entries of `dir` that are FMUs unpacked by cosim.
+fn unpacked_fmus(dir: &Path) -> Vec<String> {
+    std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|name| name.starts_with("ilcosim-fmu-"))
+        .collect()
+}
+
+#[test]
+fn a_second_signal_quits_at_once_and_leaves_no_unpacked_fmu() {
+    let Some(fmu) = fmu() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    // A second signal during a trial exits at once, skipping the destructors that remove the
+    // unpacked FMU. SIGINT then SIGTERM (two distinct signals, which cannot merge while
+    // pending), sent back to back; the trials of h = 0.1 ms take several milliseconds, so the
+    // second signal comes before the first's trial ends, unless the machine stalls the
+    // handler that long: then the run stops after the trial, which also removes the FMU, and
+    // the test tries again.
+    let mut quit_at_once = 0;
+    for attempt in 0..3 {
+        let out = dir.path().join(format!("quit{attempt}"));
+        let mut cmd = ilc(&fmu, &out, None);
+        let mut child = cmd.args(["--step", "1e-4"]).spawn().unwrap();
+        wait_for_rows(&mut child, &out, 1);
+        for signal in ["-INT", "-TERM"] {
+            let status = Command::new("kill")
+                .args([signal, &child.id().to_string()])
+                .status()
+                .unwrap();
+            assert!(status.success());
+        }
+        let output = child.wait_with_output().unwrap();
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(130), "{stderr}");
+        assert_eq!(unpacked_fmus(dir.path()), Vec::<String>::new(), "{stderr}");
+        if !stderr.contains("stopped after trial") {
+            quit_at_once += 1;
+            break;
+        }
+    }
+    assert_eq!(
+        quit_at_once, 1,
+        "the second signal never came during a trial"
+    );
+}

@@ -93,13 +93,18 @@ pub struct IlcArgs {
 }
 
 /// Installs the SIGINT/SIGTERM handler: the first signal sets the returned flag, the second
-/// exits with status 130.
-fn stop_flag() -> anyhow::Result<Arc<AtomicBool>> {
+/// exits with status 130 at once, after removing `unpacked` (the unpacked FMU, which an exit
+/// does not drop). Removing it under a running FMU is safe on Unix: the FMU's library stays
+/// mapped until the exit.
+fn stop_flag(unpacked: &Path) -> anyhow::Result<Arc<AtomicBool>> {
     let stop = Arc::new(AtomicBool::new(false));
     let signals = AtomicUsize::new(0);
     let flag = Arc::clone(&stop);
+    let unpacked = unpacked.to_owned();
     ctrlc::set_handler(move || {
         if signals.fetch_add(1, Ordering::SeqCst) > 0 {
+            // Best effort: an error leaves the directory as SIGKILL would.
+            let _ = std::fs::remove_dir_all(&unpacked);
             std::process::exit(130);
         }
         flag.store(true, Ordering::SeqCst);
@@ -192,7 +197,7 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
     if let Some(m) = resumed {
         eprintln!("resuming after trial {m}");
     }
-    let stop = stop_flag()?;
+    let stop = stop_flag(fmu.unpacked_dir())?;
     let bar = progress(args.trials, done.min(args.trials));
     let last = args.trials;
     let summary = experiment.run(last, &stop, |outcome: &TrialOutcome<'_>| {
