@@ -1,8 +1,9 @@
 //! `cosim ilc` interrupted — killed with SIGKILL at an arbitrary instant, or stopped with
 //! SIGINT — and resumed with `--memory` ends with exactly the files of an uninterrupted run:
 //! the same summary (error_l1 bit for bit, since numbers are written in their exact
-//! shortest form), the same memory and the same trial files. Needs the plant FMU
-//! (`ILCOSIM_FMU`); skipped with a printed reason without it.
+//! shortest form), the same memory and the same trial files. A second signal quits at once
+//! and still removes the unpacked FMU. Needs the plant FMU (`ILCOSIM_FMU`); skipped with a
+//! printed reason without it.
 
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
