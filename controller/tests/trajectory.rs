@@ -222,6 +222,16 @@ fn malformed_csv_errors_name_line_and_column() {
             &["line 3"],
         ),
         ("".into(), &["missing column `time`"]),
+        // Finite samples whose spline is not: slopes of 1e300 over steps of 1e-300 s, and
+        // values whose differences overflow.
+        (
+            "time,q1,q2\n0,0,0\n1e-300,0,1\n2e-300,0,0\n3e-300,0,1\n".into(),
+            &["column `q2`", "point 0", "the spline overflows"],
+        ),
+        (
+            "time,q1,q2\n0,1e308,0\n0.1,-1e308,0\n0.2,1e308,0\n0.3,-1e308,0\n".into(),
+            &["column `q1`", "the spline overflows"],
+        ),
     ];
     for (text, expected) in cases {
         let msg = csv_error(text);

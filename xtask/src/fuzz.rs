@@ -15,11 +15,12 @@ use std::io::{BufRead, BufReader};
 use std::process::Stdio;
 
 /// The fuzz targets (binaries of `fuzz/Cargo.toml`) and the largest input each gets.
-pub const TARGETS: [(&str, usize); 4] = [
+pub const TARGETS: [(&str, usize); 5] = [
     ("model_description", 64 << 10),
     ("fmu_open", 16 << 10),
     ("fmu_state", 4 << 10),
     ("ssp", 16 << 10),
+    ("trajectory_csv", 4 << 10),
 ];
 
 /// Options of `cargo xtask fuzz`.
@@ -254,7 +255,7 @@ mod tests {
             ("--seconds 0", "--seconds 0: expected a positive integer"),
             ("--runs", "--runs needs a value"),
             ("--runs x", "--runs x: expected a positive integer"),
-            ("--target x", "--target x: unknown fuzz target (targets: model_description, fmu_open, fmu_state, ssp)"),
+            ("--target x", "--target x: unknown fuzz target (targets: model_description, fmu_open, fmu_state, ssp, trajectory_csv)"),
             ("--fast", "unknown argument `--fast`"),
         ] {
             let err = parse(&args(line)).unwrap_err().to_string();

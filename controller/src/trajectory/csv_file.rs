@@ -147,7 +147,11 @@ impl CsvTrajectory {
         let time = columns.next().expect("time column is always present");
         let duration = time[rows - 1];
         let splines = columns
-            .map(|q| CubicSpline::new(time.clone(), q))
+            .enumerate()
+            .map(|(j, q)| {
+                CubicSpline::new(time.clone(), q)
+                    .map_err(|e| fail(None, format!("column `q{}`: {e}", j + 1)))
+            })
             .collect::<Result<Vec<_>>>()?;
         Ok(Self {
             splines,

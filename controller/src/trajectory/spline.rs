@@ -23,7 +23,9 @@ pub struct CubicSpline {
 
 impl CubicSpline {
     /// The spline through (x_i, y_i). Errors unless the lengths agree, n ≥ 4, all values are
-    /// finite and x increases strictly.
+    /// finite and x increases strictly, and if the spline overflows: a slope, a second
+    /// derivative s″(x_i) or its terms s″ h and s″ h² over an interval h is not finite (the
+    /// values change too fast for the spacing of x).
     pub fn new(x: Vec<f64>, y: Vec<f64>) -> Result<Self> {
         let invalid = |name: &str, value: String, reason: &str| {
             Err(ControllerError::InvalidParameter {
@@ -99,6 +101,18 @@ impl CubicSpline {
         m.push((1.0 + r0) * inner[0] - r0 * inner[1]);
         m.extend_from_slice(&inner);
         m.push((1.0 + r1) * inner[rows - 1] - r1 * inner[rows - 2]);
+        let overflow = (0..n).find(|&i| {
+            let interval = h[i.min(n - 2)];
+            let terms = [m[i], m[i] * interval, m[i] * interval * interval];
+            !terms.iter().all(|v| v.is_finite()) || (i < n - 1 && !d[i].is_finite())
+        });
+        if let Some(i) = overflow {
+            return invalid(
+                &format!("point {i}"),
+                format!("({}, {})", x[i], y[i]),
+                "the spline overflows there: the values change too fast for the spacing of x",
+            );
+        }
         Ok(Self { x, y, m })
     }
 
