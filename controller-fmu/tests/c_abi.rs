@@ -279,25 +279,22 @@ fn the_csv_trajectory_needs_its_file_with_two_joints() {
     );
 
     let dir = tempfile::tempdir().unwrap();
-    let three = "time,q1,q2,q3\n0,0,0,0\n1,1,1,1\n2,4,4,4\n3,9,9,9\n";
-    std::fs::write(dir.path().join("trajectory.csv"), three).unwrap();
-    let messages = Fmu::new(Some(&file_uri(dir.path())))
-        .err()
-        .expect("refused");
-    assert!(
-        messages
-            .iter()
-            .any(|m| m.contains("trajectory.csv") && m.contains("3 joint(s)")),
-        "{messages:?}"
-    );
-    std::fs::write(dir.path().join("trajectory.csv"), "time,q1,q2\n0,x,0\n").unwrap();
-    let messages = Fmu::new(Some(&file_uri(dir.path())))
-        .err()
-        .expect("refused");
-    assert!(
-        messages
-            .iter()
-            .any(|m| m.contains("trajectory.csv") && m.contains("not a number")),
-        "{messages:?}"
-    );
+    for (csv, problem) in [
+        (
+            "time,q1,q2,q3\n0,0,0,0\n1,1,1,1\n2,4,4,4\n3,9,9,9\n",
+            "3 joint(s)",
+        ),
+        ("time,q1,q2\n0,x,0\n", "not a number"),
+    ] {
+        std::fs::write(dir.path().join("trajectory.csv"), csv).unwrap();
+        let messages = Fmu::new(Some(&file_uri(dir.path())))
+            .err()
+            .expect("refused");
+        assert!(
+            messages
+                .iter()
+                .any(|m| m.contains("trajectory.csv") && m.contains(problem)),
+            "{messages:?}"
+        );
+    }
 }
