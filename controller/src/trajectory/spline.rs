@@ -52,7 +52,7 @@ impl CubicSpline {
         if let Some(i) = (0..n).find(|&i| !x[i].is_finite() || !y[i].is_finite()) {
             return invalid(
                 &format!("point {i}"),
-                format!("({}, {})", x[i], y[i]),
+                format!("({:?}, {:?})", x[i], y[i]),
                 "must be finite",
             );
         }
@@ -109,7 +109,7 @@ impl CubicSpline {
         if let Some(i) = overflow {
             return invalid(
                 &format!("point {i}"),
-                format!("({}, {})", x[i], y[i]),
+                format!("({:?}, {:?})", x[i], y[i]),
                 "the spline overflows there: the values change too fast for the spacing of x",
             );
         }
