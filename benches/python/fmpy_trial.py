@@ -16,6 +16,10 @@ gets, to compare with cosim.
    description read once (passed in, so neither is timed): what the Rust benchmark's
    ``simulate/fmu`` computes for ``cosim simulate``. Median over repetitions; the number of
    rows and the last row are written, so the caller can check that both computed the same.
+   ``fmpy.simulate_file_s``: the same from the ``.fmu`` file path, so that each call
+   extracts the archive, reads the model description, loads the library and removes the
+   extracted files, as a script calling ``simulate_fmu("TwoLinkArm.fmu")`` does (the Rust
+   benchmark's ``simulate/fmu_file``); its last row is written too.
 4. ``scipy.<case>.*``: right-hand-side evaluations per simulated second that scipy's DOP853
    (``solve_ivp``) needs for 1e-8 absolute accuracy in q on the two runs of
    ``tests/benches/solver_work.rs``, on the same equations written here from the textbook
@@ -157,16 +161,28 @@ def bench_step(unzipped, description, steps, figures):
     figures["fmpy.step_ns"] = [best * 1e9]
 
 
-def bench_simulate(unzipped, description, repeats, figures):
-    outputs = [v.name for v in description.modelVariables if v.causality == "output" and v.type == "Real"]
+def timed_simulations(repeats, run):
+    """The median wall time of `repeats` calls of `run`, and the last call's result."""
     times = []
     for _ in range(repeats):
         t0 = time.perf_counter()
-        result = fmpy.simulate_fmu(unzipped, model_description=description, output=outputs)
+        result = run()
         times.append(time.perf_counter() - t0)
-    figures["fmpy.simulate_s"] = [statistics.median(times)]
+    return statistics.median(times), result
+
+
+def bench_simulate(fmu, unzipped, description, repeats, figures):
+    """`fmpy.simulate_fmu` on the unpacked FMU with its parsed description, and on the .fmu
+    file (extracted, parsed, loaded and removed by each call), all Real outputs recorded."""
+    outputs = [v.name for v in description.modelVariables if v.causality == "output" and v.type == "Real"]
+    seconds, result = timed_simulations(repeats, lambda: fmpy.simulate_fmu(
+        unzipped, model_description=description, output=outputs))
+    figures["fmpy.simulate_s"] = [seconds]
     figures["fmpy.simulate_rows"] = [float(len(result))]
     figures["fmpy.simulate_last_row"] = [float(x) for x in result[-1]]
+    seconds, result = timed_simulations(repeats, lambda: fmpy.simulate_fmu(fmu, output=outputs))
+    figures["fmpy.simulate_file_s"] = [seconds]
+    figures["fmpy.simulate_file_last_row"] = [float(x) for x in result[-1]]
 
 
 def rhs_for(p, tau, friction):
@@ -253,7 +269,7 @@ def main():
     try:
         bench_trial(unzipped, description, 3 if args.quick else 15, figures)
         bench_step(unzipped, description, 2000 if args.quick else 20000, figures)
-        bench_simulate(unzipped, description, 5 if args.quick else 30, figures)
+        bench_simulate(args.fmu, unzipped, description, 5 if args.quick else 30, figures)
     finally:
         shutil.rmtree(unzipped, ignore_errors=True)
     bench_solver(read_figures(args.rust_solver) if args.rust_solver else {}, figures)

@@ -25,6 +25,11 @@
 //!   initialization), every Real output recorded at start and after each step, terminated.
 //!   `benches/python/fmpy_trial.py` times `fmpy.simulate_fmu` on the same; both write the last
 //!   recorded row, so `cargo xtask bench` can check that they computed the same simulation.
+//! - `simulate/fmu_file`: the same simulation from the `.fmu` file, as one `cosim simulate`
+//!   pays it: `Fmu::open` (unzip into a new directory, parse and check modelDescription.xml,
+//!   load the library) and dropping the FMU (unload, remove the directory) are timed too.
+//!   The Python script times `fmpy.simulate_fmu` on the file path likewise (it extracts,
+//!   parses, loads and removes on each call).
 
 #[allow(dead_code)] // each benchmark uses a part
 mod common;
@@ -246,6 +251,12 @@ fn main() {
     {
         let mut group = c.benchmark_group("simulate");
         group.bench_function("fmu", |b| b.iter(|| black_box(simulate_default(&fmu))));
+        group.bench_function("fmu_file", |b| {
+            b.iter(|| {
+                let fmu = Fmu::open(fmu_path()).expect("open TwoLinkArm.fmu");
+                black_box(simulate_default(&fmu))
+            })
+        });
         group.finish();
     }
     c.final_summary();
@@ -262,6 +273,7 @@ fn main() {
         "fmi_step/in_process",
         "fmi_step/calls_only",
         "simulate/fmu",
+        "simulate/fmu_file",
     ] {
         let path = dir.join(id).join("new/estimates.json");
         let text =

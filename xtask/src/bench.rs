@@ -4,12 +4,14 @@
 //!
 //! 1. `cargo bench -p ilcosim-tests --bench fmi_overhead` (criterion): one ILC trial through
 //!    TwoLinkArm.fmu and with the plant linked in-process, and one trivial communication step
-//!    through FMI and in-process (`fmi_overhead.txt`); then the two trials again, timed
+//!    through FMI and in-process, and the default simulation with the FMU unpacked once and
+//!    from the `.fmu` file (`fmi_overhead.txt`); then the two trials again, timed
 //!    alternately in pairs, which gives ratio 1;
 //! 2. `cargo bench -p ilcosim-tests --bench solver_work`: RHS evaluations per simulated second for
 //!    1e-8 accuracy in q (`solver_work.txt`);
 //! 3. `benches/python/fmpy_trial.py` with the venv's Python: the same ILC trial and step through
-//!    FMPy, `fmpy.simulate_fmu` on the default experiment, and scipy's DOP853 on the same
+//!    FMPy, `fmpy.simulate_fmu` on the default experiment (unpacked, and from the file), and
+//!    scipy's DOP853 on the same
 //!    equations (`fmpy.txt`);
 //! 4. `cosim sweep` (release build) on 1 worker and on all cores, timed by the sweep itself
 //!    (its `ran N sets in T s ...; peak RSS K kB` line) and checked to give the same
@@ -313,6 +315,11 @@ pub fn run(ws: &Workspace, options: Options) -> Result<()> {
     let (e_cosim, e_py) = (o.get("ilc_trial.error_l1")?, p.get("fmpy.trial_error_l1")?);
     let simulate_cosim = o.get("simulate.fmu.median_ns")? * 1e-6;
     let simulate_py = p.get("fmpy.simulate_s")? * 1e3;
+    let file_cosim = o.get("simulate.fmu_file.median_ns")? * 1e-6;
+    let file_py = p.get("fmpy.simulate_file_s")? * 1e3;
+    if p.all("fmpy.simulate_file_last_row")? != p.all("fmpy.simulate_last_row")? {
+        bail!("fmpy.simulate_fmu gave another last row from the .fmu file than unpacked");
+    }
     let (rows_cosim, rows_py) = (o.get("simulate.rows")?, p.get("fmpy.simulate_rows")?);
     let (last_cosim, last_py) = (
         o.all("simulate.last_row")?,
@@ -461,6 +468,22 @@ pub fn run(ws: &Workspace, options: Options) -> Result<()> {
         "  default experiment, all {} outputs recorded at {rows_cosim} points, in process, FMU \
          unpacked once; last rows differ by {simulate_diff:.1e} (relative)",
         last_cosim.len() - 1
+    );
+    row(
+        &mut t,
+        "7 the same from the .fmu file: fmpy.simulate_fmu / cosim",
+        format!("{file_cosim:.3} ms"),
+        format!("{file_py:.3} ms"),
+        file_py / file_cosim,
+        "",
+        "",
+    );
+    let _ = writeln!(
+        t,
+        "  each run unzips, parses modelDescription.xml, loads the library and removes its \
+         files: {:.3} ms of cosim's, {:.3} ms of FMPy's",
+        file_cosim - simulate_cosim,
+        file_py - simulate_py
     );
     print!("{t}");
     util::write_atomic(&out.join("table.txt"), t.as_bytes())?;
