@@ -102,7 +102,8 @@ impl CubicSpline {
         m.extend_from_slice(&inner);
         m.push((1.0 + r1) * inner[rows - 1] - r1 * inner[rows - 2]);
         let overflow = (0..n).find(|&i| {
-            let interval = h[i.min(n - 2)];
+            // The longer of the intervals that meet at x_i (both use s″(x_i)).
+            let interval = h[i.min(n - 2)].max(h[i.saturating_sub(1)]);
             let terms = [m[i], m[i] * interval, m[i] * interval * interval];
             !terms.iter().all(|v| v.is_finite()) || (i < n - 1 && !d[i].is_finite())
         });
