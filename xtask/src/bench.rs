@@ -19,8 +19,8 @@
 //!
 //! Then prints the table of medians and ratios against the targets and writes it to
 //! `<target>/bench/table.txt`. `--quick` shortens every measurement (criterion: 0.5 s warm-up,
-//! 1.5 s measurement, 10 samples; fewer FMPy repetitions; a smaller sweep) to finish in well
-//! under a minute once everything is built; its figures are noisier.
+//! 1.5 s measurement, 10 samples; fewer FMPy repetitions; the sweeps as in the full run) to
+//! finish in well under a minute once everything is built; its figures are noisier.
 
 use crate::fmu;
 use crate::util::{self, Workspace};
@@ -107,9 +107,15 @@ struct SweepRun {
     csv: String,
 }
 
+/// Parameter sets of the timed sweep (the same in `--quick`: a shorter sweep's parallel map is
+/// too short to show the scaling).
+const SWEEP_SETS: usize = 16;
+/// ILC trials per set of the timed sweep.
+const SWEEP_TRIALS: usize = 40;
+
 /// Runs `cosim sweep` on `jobs` workers into `out` and reads its timing line.
-fn sweep(cosim: &Path, fmu: &Path, out: &Path, jobs: usize, quick: bool) -> Result<SweepRun> {
-    let (samples, trials) = if quick { ("8", "10") } else { ("16", "40") };
+fn sweep(cosim: &Path, fmu: &Path, out: &Path, jobs: usize) -> Result<SweepRun> {
+    let (samples, trials) = (SWEEP_SETS.to_string(), SWEEP_TRIALS.to_string());
     let mut cmd = Command::new(cosim);
     cmd.args(["sweep", "--fmu"])
         .arg(fmu)
@@ -119,7 +125,7 @@ fn sweep(cosim: &Path, fmu: &Path, out: &Path, jobs: usize, quick: bool) -> Resu
             "--param",
             "joint2.alpha0=±30%",
         ])
-        .args(["--samples", samples, "--seed", "1", "--trials", trials])
+        .args(["--samples", &samples, "--seed", "1", "--trials", &trials])
         .args(["--jobs", &jobs.to_string(), "--out"])
         .arg(out)
         .stdout(Stdio::null())
@@ -254,23 +260,18 @@ pub fn run(ws: &Workspace, options: Options) -> Result<()> {
     util::run(&mut ws.cargo(["build", "--release", "-p", "cosim", "--bin", "cosim"]))?;
     let cosim = ws.release_dir().join("cosim");
     let cores = std::thread::available_parallelism().map_or(1, usize::from);
-    let repeats = if options.quick { 1 } else { 3 };
+    // Alternating runs, three of each: the host's speed drifts, and one run per worker count
+    // can read above the core count.
+    let repeats = 3;
     let mut one = Vec::new();
     let mut all = Vec::new();
     for r in 0..repeats {
-        one.push(sweep(
-            &cosim,
-            &fmu,
-            &out.join(format!("sweep-1-{r}")),
-            1,
-            options.quick,
-        )?);
+        one.push(sweep(&cosim, &fmu, &out.join(format!("sweep-1-{r}")), 1)?);
         all.push(sweep(
             &cosim,
             &fmu,
             &out.join(format!("sweep-n-{r}")),
             cores,
-            options.quick,
         )?);
     }
     if let Some(r) = one.iter().chain(&all).find(|r| r.csv != one[0].csv) {
@@ -280,7 +281,7 @@ pub fn run(ws: &Workspace, options: Options) -> Result<()> {
             r.csv
         );
     }
-    let sets = if options.quick { 8.0 } else { 16.0 };
+    let sets = SWEEP_SETS as f64;
     let t_one = median(one.iter().map(|r| r.seconds).collect());
     let t_all = median(all.iter().map(|r| r.seconds).collect());
     let kb_one = median(one.iter().map(|r| r.peak_kb).collect());
