@@ -217,12 +217,7 @@ impl ControllerExport {
     fn description_for(&self, memory: &TrialMemory) -> Result<ModelDescription, ExportError> {
         let mut description = self.description.clone();
         for (name, value) in PARAMETERS.iter().zip(start_values(memory)?) {
-            let variable = description
-                .model_variables
-                .iter_mut()
-                .find(|v| v.name == *name)
-                .expect("checked in prepare");
-            match &mut variable.ty {
+            match &mut checked_parameter(&mut description, name).ty {
                 VariableType::Real(real) => real.start = Some(value),
                 other => {
                     return Err(ExportError::Template {
@@ -232,12 +227,10 @@ impl ControllerExport {
                 }
             }
         }
-        let variable = description
-            .model_variables
-            .iter_mut()
-            .find(|v| v.name == TRAJECTORY_PARAMETER)
-            .expect("checked in prepare");
-        if let VariableType::Enumeration(enumeration) = &mut variable.ty {
+        // An Enumeration: `trajectory_item` checked it in prepare.
+        if let VariableType::Enumeration(enumeration) =
+            &mut checked_parameter(&mut description, TRAJECTORY_PARAMETER).ty
+        {
             enumeration.start = Some(self.trajectory_item);
         }
         let experiment = description
@@ -307,6 +300,18 @@ fn start_values(memory: &TrialMemory) -> Result<[f64; 5], ExportError> {
             memory.n_joints()
         ))),
     }
+}
+
+/// The variable `name` of `description`, which [`ControllerExport::prepare`] checked exists.
+fn checked_parameter<'a>(
+    description: &'a mut ModelDescription,
+    name: &str,
+) -> &'a mut model_description::ScalarVariable {
+    description
+        .model_variables
+        .iter_mut()
+        .find(|v| v.name == name)
+        .expect("checked in prepare")
 }
 
 /// The content of `file`, checked to hold `trajectory` (as the run read it) with the
