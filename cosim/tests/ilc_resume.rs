@@ -39,6 +39,15 @@ fn ilc(fmu: &Path, out: &Path, memory: Option<&Path>) -> Command {
     cmd
 }
 
+/// Sends `signal` (a `kill` option such as `-INT`) to `child`.
+fn signal(child: &Child, signal: &str) {
+    let status = Command::new("kill")
+        .args([signal, &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success(), "kill {signal} failed");
+}
+
 /// Completed trials in `dir/summary.csv` (0 if it does not exist yet).
 fn summary_rows(dir: &Path) -> usize {
     std::fs::read_to_string(dir.join("summary.csv"))
@@ -127,11 +136,7 @@ fn killed_or_interrupted_runs_resume_to_the_uninterrupted_result() {
     let stopped = dir.path().join("stopped");
     let mut child = ilc(&fmu, &stopped, None).spawn().unwrap();
     wait_for_rows(&mut child, &stopped, 3);
-    let status = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(status.success());
+    signal(&child, "-INT");
     let out = child.wait_with_output().unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(130), "{stderr}");
@@ -172,13 +177,8 @@ fn a_second_signal_quits_at_once_and_leaves_no_unpacked_fmu() {
         let mut cmd = ilc(&fmu, &out, None);
         let mut child = cmd.args(["--step", "1e-4"]).spawn().unwrap();
         wait_for_rows(&mut child, &out, 1);
-        for signal in ["-INT", "-TERM"] {
-            let status = Command::new("kill")
-                .args([signal, &child.id().to_string()])
-                .status()
-                .unwrap();
-            assert!(status.success());
-        }
+        signal(&child, "-INT");
+        signal(&child, "-TERM");
         let output = child.wait_with_output().unwrap();
         let stderr = String::from_utf8_lossy(&output.stderr);
         assert_eq!(output.status.code(), Some(130), "{stderr}");
