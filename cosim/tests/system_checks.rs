@@ -5,7 +5,7 @@
 mod system_fixtures;
 
 use cosim::importer::{Assignment, Value};
-use cosim::system::{Algorithm, Node, SystemError};
+use cosim::system::{Algorithm, Conversion, ExternalInput, InputTarget, Node, SystemError};
 use system_fixtures::*;
 
 /// Two Box components A and B with all connectors, and `connections`.
@@ -542,6 +542,120 @@ fn system_parameter_connectors_pass_their_bound_value_to_components() {
             "feeds A.k by connection gain -> A.k but has no value",
         ],
     );
+}
+
+/// Box components A and B under a system with input connectors `force` (Real, mm; to A.u
+/// and B.mm), `level` (Integer-valued: to A.ni), `spare` (connected to nothing) and the
+/// parameter connector `gain` (to A.k, bound to 2).
+fn system_inputs() -> String {
+    let connectors = [
+        ("force", "input", "<ssc:Real unit=\"mm\"/>"),
+        ("level", "input", ""),
+        ("spare", "input", "<ssc:Real/>"),
+        ("gain", "parameter", "<ssc:Real/>"),
+    ]
+    .map(|(n, k, ty)| format!("<ssd:Connector name=\"{n}\" kind=\"{k}\">{ty}</ssd:Connector>"))
+    .concat();
+    ssd(
+        &format!(
+            "<ssd:Connectors>{connectors}</ssd:Connectors>{}<ssd:Elements>{}{}</ssd:Elements><ssd:Connections>{}{}{}{}</ssd:Connections>",
+            bindings(&inline_binding("", &parameter("gain", "Real", "2", None))),
+            box_component("A", ""),
+            box_component("B", ""),
+            connection("", "force", "A", "u"),
+            connection("", "force", "B", "mm"),
+            connection("", "level", "A", "ni"),
+            connection("", "gain", "A", "k"),
+        ),
+        r#"<ssd:Units><ssc:Unit name="mm"><ssc:BaseUnit m="1" factor="0.001"/></ssc:Unit></ssd:Units>"#,
+    )
+}
+
+#[test]
+fn external_inputs_are_connected_real_input_connectors_of_the_system() {
+    let text = system_inputs();
+    // Without a value the input connectors are an error that points to external inputs.
+    let err = plan(&text).unwrap_err();
+    assert_mentions(
+        &err,
+        &[
+            "parameter 'force'",
+            "feeds A.u by connection force -> A.u but has no value",
+            "as an external input (`cosim run --input`)",
+        ],
+    );
+    // `force` as an external input (without `level`, which would still need a value): mm on
+    // the connector, m on A.u (× 0.001), mm on B.mm (unchanged).
+    let p = plan_inputs(
+        &text.replace(&connection("", "level", "A", "ni"), ""),
+        &["force"],
+    )
+    .unwrap();
+    assert_eq!(
+        p.inputs,
+        [ExternalInput {
+            connector: "force".into(),
+            targets: vec![
+                InputTarget {
+                    component: 0,
+                    variable: "u".into(),
+                    conversion: Some(Conversion {
+                        scale: 0.001,
+                        shift: 0.0
+                    }),
+                },
+                InputTarget {
+                    component: 1,
+                    variable: "mm".into(),
+                    conversion: None,
+                },
+            ],
+        }]
+    );
+    // Not set before initialization: only the bound parameter is.
+    assert_eq!(
+        p.components[0].parameters,
+        [Assignment {
+            name: "k".into(),
+            value: Value::Real(2.0)
+        }]
+    );
+    let cases: [(&[&str], &[&str]); 5] = [
+        (
+            &["force", "nope"],
+            &[
+                "external input 'nope' of system 'top'",
+                "no such connector (its input connectors: force, level, spare)",
+            ],
+        ),
+        (
+            &["gain"],
+            &[
+                "external input 'gain'",
+                "the connector is parameter, not input",
+            ],
+        ),
+        (
+            &["force", "level"],
+            &[
+                "external input 'level'",
+                "drives A.ni by connection level -> A.ni, which is not a Real",
+            ],
+        ),
+        (
+            &["force", "spare"],
+            &["external input 'spare'", "connected to no component input"],
+        ),
+        (
+            &["force", "force"],
+            &["external input 'force'", "given twice"],
+        ),
+    ];
+    for (inputs, want) in cases {
+        let err = plan_inputs(&text, inputs).unwrap_err();
+        assert!(matches!(err, SystemError::ExternalInput { .. }), "{err}");
+        assert_mentions(&err, want);
+    }
 }
 
 #[test]

@@ -144,3 +144,87 @@ fn a_bad_system_fails_with_the_problem_named() {
         "{stderr}"
     );
 }
+
+#[test]
+fn run_takes_the_system_inputs_from_a_csv_like_the_library() {
+    let Some(fmu) = two_link_arm("run_takes_the_system_inputs_from_a_csv_like_the_library") else {
+        return;
+    };
+    let text = ssd(
+        &format!(
+            "<ssd:Connectors><ssd:Connector name=\"torque\" kind=\"input\"><ssc:Real/></ssd:Connector></ssd:Connectors><ssd:Elements>{}</ssd:Elements><ssd:Connections>{}</ssd:Connections>",
+            component("A", "arm.fmu", &[("tau1", "input"), ("q1", "output")], ""),
+            connection("", "torque", "A", "tau1")
+        ),
+        "",
+    );
+    let dir = SystemDir::new(&text, &[("arm.fmu", &std::fs::read(fmu).unwrap())]);
+    let write = |name: &str, csv: &str| {
+        let path = dir.dir.path().join(name);
+        std::fs::write(&path, csv).unwrap();
+        path
+    };
+    let ramp = write("ramp.csv", "time,torque\n0,0\n0.05,4\n");
+    let out = dir.dir.path().join("result.csv");
+    let cli = |input: &std::path::Path| {
+        cosim()
+            .arg("run")
+            .arg(dir.ssd())
+            .arg("--input")
+            .arg(input)
+            .args([
+                "--stop", "0.05", "--step", "1e-3", "--digits", "17", "--out",
+            ])
+            .arg(&out)
+            .output()
+            .unwrap()
+    };
+    let output = cli(&ramp);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let options = RunOptions {
+        stop: Some(0.05),
+        step: Some(1e-3),
+        input: Some(cosim::master::InputTable::from_csv(&ramp).unwrap()),
+        ..RunOptions::default()
+    };
+    let expected = run(dir.ssd(), &options).unwrap();
+    let result = std::fs::read_to_string(&out).unwrap();
+    let rows: Vec<Vec<f64>> = result
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows, expected.rows);
+    // Without the input the connector has no value.
+    let unforced = run(
+        dir.ssd(),
+        &RunOptions {
+            input: None,
+            ..options.clone()
+        },
+    );
+    assert_mentions(
+        &unforced.unwrap_err(),
+        &["parameter 'torque'", "has no value"],
+    );
+    // A column that is no input connector, and a bad cell, each fail naming the problem;
+    // the result of the good run stays as it was.
+    for (name, csv, want) in [
+        (
+            "typo.csv",
+            "time,torq\n0,0\n",
+            "external input 'torq' of system 'top': the system has no such connector (its input connectors: torque)",
+        ),
+        ("nan.csv", "time,torque\n0,NaN\n", "nan.csv"),
+    ] {
+        let output = cli(&write(name, csv));
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(1), "{stderr}");
+        assert!(stderr.contains(want), "{stderr}");
+        assert_eq!(std::fs::read_to_string(&out).unwrap(), result);
+    }
+}

@@ -16,6 +16,7 @@ mod system_fixtures;
 use std::path::Path;
 
 use cosim::importer::{Fmu, Instance, ValueType, VariableRefs};
+use cosim::master::InputTable;
 use cosim::system::{run, Algorithm, RunOptions, SystemError, SystemRun};
 use system_fixtures::*;
 
@@ -87,6 +88,7 @@ fn options(algorithm: Algorithm) -> RunOptions {
         step: Some(H),
         algorithm,
         component_steps: Vec::new(),
+        input: None,
     }
 }
 
@@ -204,6 +206,97 @@ fn assert_bitwise(a: &[Vec<f64>], b: &[Vec<f64>], names: &[String]) {
 fn column<'a>(run: &'a SystemRun, name: &str) -> impl Iterator<Item = f64> + 'a {
     let j = run.names.iter().position(|n| n == name).unwrap();
     run.rows.iter().map(move |r| r[j])
+}
+
+/// External inputs at t_k = k·h: `torque1` in N·m (a sine), `torque2` in kN·m, multiples of
+/// 1/1024 so that their N·m values (× 1000) are exact.
+fn torques(k: usize) -> [f64; 2] {
+    let t = k as f64 * H;
+    let kilo = ((k % 16) as f64 - 8.0) / 1024.0;
+    [2.0 * (2.0 * std::f64::consts::PI * 5.0 * t).sin(), kilo]
+}
+
+/// Arms A and B driven by the system inputs `torque1` (N·m, no unit declared) and `torque2`
+/// (kN·m), both connected to both arms.
+fn driven_arms() -> String {
+    let connectors = "<ssd:Connectors>\
+        <ssd:Connector name=\"torque1\" kind=\"input\"><ssc:Real/></ssd:Connector>\
+        <ssd:Connector name=\"torque2\" kind=\"input\"><ssc:Real unit=\"kN.m\"/></ssd:Connector>\
+        </ssd:Connectors>";
+    let connections: String = ["A", "B"]
+        .iter()
+        .flat_map(|a| {
+            [
+                connection("", "torque1", a, "tau1"),
+                connection("", "torque2", a, "tau2"),
+            ]
+        })
+        .collect();
+    ssd(
+        &format!(
+            "{connectors}<ssd:Elements>{}{}</ssd:Elements><ssd:Connections>{connections}</ssd:Connections>",
+            arm("A", ""),
+            arm("B", "")
+        ),
+        r#"<ssd:Units><ssc:Unit name="kN.m"><ssc:BaseUnit kg="1" m="2" s="-2" factor="1000"/></ssc:Unit></ssd:Units>"#,
+    )
+}
+
+#[test]
+fn external_inputs_drive_every_connected_input_like_a_hand_written_loop_bitwise() {
+    let Some(fmu) = two_link_arm("external_inputs_drive_every_connected_input") else {
+        return;
+    };
+    let steps = (STOP / H).round() as usize;
+    // One row per communication point: the table gives each row's values exactly there.
+    let mut csv = String::from("time,torque1,torque2\n");
+    for k in 0..=steps {
+        let [a, b] = torques(k);
+        csv += &format!("{:?},{a:?},{b:?}\n", k as f64 * H);
+    }
+    let input = InputTable::from_csv_text(&csv, Path::new("torques.csv")).unwrap();
+    // By hand: each arm's τ at t_k is (torque1, 1000 · torque2), set before reading.
+    let opened = Fmu::open(&fmu).unwrap();
+    let mut arms = [Arm::new(&opened, "A", &[]), Arm::new(&opened, "B", &[])];
+    let mut expected = Vec::new();
+    for k in 0..=steps {
+        let t = k as f64 * H;
+        let [a, b] = torques(k);
+        let mut row = vec![t];
+        for arm in &mut arms {
+            arm.set_tau([a, 1000.0 * b]);
+            arm.read();
+            row.extend_from_slice(&arm.y);
+        }
+        expected.push(row);
+        if k < steps {
+            for arm in &mut arms {
+                arm.step(t, (k + 1) as f64 * H - t, 1);
+            }
+        }
+    }
+    for algorithm in [Algorithm::Jacobi, Algorithm::GaussSeidel] {
+        let options = RunOptions {
+            input: Some(input.clone()),
+            ..options(algorithm)
+        };
+        let result = run_ssd(&fmu, &driven_arms(), &[], &options).unwrap();
+        assert_bitwise(&result.rows, &expected, &result.names);
+    }
+    // The arm moved under the torques (so the comparison above can fail): without inputs the
+    // same system has no value for its input connectors.
+    let q1: Vec<f64> = expected.iter().map(|r| r[1]).collect();
+    assert!(
+        (q1[steps] - q1[0]).abs() > 1e-3,
+        "q1 {} -> {}",
+        q1[0],
+        q1[steps]
+    );
+    let err = run_ssd(&fmu, &driven_arms(), &[], &options(Algorithm::Jacobi)).unwrap_err();
+    assert_mentions(
+        &err,
+        &["parameter 'torque1'", "has no value", "`cosim run --input`"],
+    );
 }
 
 #[test]
@@ -402,6 +495,7 @@ fn the_system_slave_restarts_to_its_initial_state() {
         algorithm: Algorithm::GaussSeidel,
         step: H,
         component_steps: Vec::new(),
+        external_inputs: Vec::new(),
     };
     let plan = SystemPlan::new(&ssp.structure, &descriptions, &options).unwrap();
     let mut slave = SystemSlave::new(plan, &fmus, 0.0, STOP).unwrap();

@@ -6,6 +6,7 @@ use super::simulate::write_output;
 use super::values::{finite, positive};
 use anyhow::Context;
 use clap::Args;
+use cosim::master::InputTable;
 use cosim::output::{write_result_csv, FMPY_SIGNIFICANT_DIGITS};
 use cosim::system::{self, Algorithm, RunOptions};
 use std::path::PathBuf;
@@ -15,6 +16,11 @@ use std::path::PathBuf;
 pub struct RunArgs {
     /// The system: an SSP 1.0 archive (.ssp) or a system structure description (.ssd).
     system: PathBuf,
+    /// Values of the system's input connectors: CSV with a `time` column and one column per
+    /// connector, interpolated as by `cosim simulate --input`, converted from the connector's
+    /// unit and set at each communication point on every component input it is connected to.
+    #[arg(long, value_name = "CSV")]
+    input: Option<PathBuf>,
     /// Start time [s] (default: the SSD's DefaultExperiment, else 0).
     #[arg(long, value_name = "T0", value_parser = finite)]
     start: Option<f64>,
@@ -64,6 +70,11 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         step: args.step,
         algorithm: args.algorithm,
         component_steps: args.component_steps.clone(),
+        input: args
+            .input
+            .as_deref()
+            .map(InputTable::from_csv)
+            .transpose()?,
     };
     let result = system::run(&args.system, &options)
         .with_context(|| format!("cannot run system {}", args.system.display()))?;

@@ -123,6 +123,16 @@ pub enum SystemError {
         /// Why, and what to do instead.
         reason: String,
     },
+    /// A system connector given as an external input cannot be one.
+    #[error("external input '{connector}' of system '{system}': {problem}")]
+    ExternalInput {
+        /// The connector (a column of the input CSV).
+        connector: String,
+        /// The system.
+        system: String,
+        /// Why, and what the system offers.
+        problem: String,
+    },
     /// A setting of the run is invalid.
     #[error("{0}")]
     Setting(String),

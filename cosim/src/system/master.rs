@@ -1,6 +1,7 @@
-//! [`SystemSlave`]: the instantiated system as one [`Slave`] without inputs, whose outputs
-//! are all (non-String) outputs of all components, so that [`crate::master::simulate()`] runs
-//! it on the same communication grid as a single FMU.
+//! [`SystemSlave`]: the instantiated system as one [`Slave`] whose inputs are its external
+//! inputs ([`SystemPlan::inputs`]) and whose outputs are all (non-String) outputs of all
+//! components, so that [`crate::master::simulate()`] runs it on the same communication grid,
+//! with the same input CSV, as a single FMU.
 
 use crate::importer::{Fmu, ImportError, Instance, Value, ValueType, VariableRefs};
 use crate::master::{Slave, SlaveError};
@@ -16,6 +17,8 @@ pub struct SystemSlave {
     /// One-variable references per output and per link target.
     output_refs: Vec<VariableRefs>,
     input_refs: Vec<VariableRefs>,
+    /// Per external input, one-variable references per target.
+    external_refs: Vec<Vec<VariableRefs>>,
     /// The outputs' values as last read.
     values: Vec<Value>,
     /// Indices of the outputs in [`Slave::get_outputs`] (all but Strings).
@@ -65,6 +68,21 @@ impl SystemSlave {
                     .map_err(import(l.component))
             })
             .collect::<Result<Vec<_>, _>>()?;
+        let external_refs = plan
+            .inputs
+            .iter()
+            .map(|input| {
+                input
+                    .targets
+                    .iter()
+                    .map(|t| {
+                        fmus[t.component]
+                            .refs(ValueType::Real, &[&t.variable])
+                            .map_err(import(t.component))
+                    })
+                    .collect::<Result<Vec<_>, _>>()
+            })
+            .collect::<Result<Vec<_>, _>>()?;
         let instances = plan
             .components
             .iter()
@@ -84,6 +102,7 @@ impl SystemSlave {
             instances,
             output_refs,
             input_refs,
+            external_refs,
             recorded,
             evaluated: false,
             time: start,
@@ -258,24 +277,35 @@ impl SystemSlave {
 
 impl Slave for SystemSlave {
     fn n_inputs(&self) -> usize {
-        0
+        self.plan.inputs.len()
     }
 
     fn n_outputs(&self) -> usize {
         self.recorded.len()
     }
 
+    /// Sets every component input each external input drives (converted to its unit).
     fn set_inputs(&mut self, u: &[f64]) -> Result<(), SlaveError> {
-        if u.is_empty() {
-            Ok(())
-        } else {
-            Err(format!(
-                "system '{}' has no external inputs, got {}",
+        if u.len() != self.plan.inputs.len() {
+            return Err(format!(
+                "system '{}' has {} external inputs, got {} values",
                 self.plan.name,
+                self.plan.inputs.len(),
                 u.len()
             )
-            .into())
+            .into());
         }
+        for (i, &value) in u.iter().enumerate() {
+            for (j, target) in self.plan.inputs[i].targets.iter().enumerate() {
+                let v = target.conversion.map_or(value, |c| c.apply(value));
+                let (c, time) = (target.component, self.time);
+                self.instances[c]
+                    .set_reals(&self.external_refs[i][j], &[v])
+                    .map_err(|source| self.run_error(c, "set", time, source))?;
+            }
+        }
+        self.evaluated = false;
+        Ok(())
     }
 
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), SlaveError> {

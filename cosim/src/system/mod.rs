@@ -40,6 +40,18 @@
 //! connectors connected to component variables. Names matching no variable are ignored, as SSP
 //! 1.0 specifies, with a warning each. Units of Real values are converted to the variable's.
 //!
+//! # External inputs
+//!
+//! [`RunOptions::input`] (`cosim run --input CSV`) gives system input connectors values over
+//! time: a `time` column and one column per connector, read and interpolated as
+//! `cosim simulate --input` reads a single FMU's (see [`crate::master::InputTable`]). At each
+//! communication point, before the outputs are read, each value is converted from the
+//! connector's unit and set on every component input the connector is connected to. Each
+//! column must name an input connector of the system that drives at least one component input,
+//! all of them Real; anything else is a [`SystemError::ExternalInput`] naming the column and
+//! listing the system's input connectors. Such a connector needs no bound value; one bound all
+//! the same applies before initialization.
+//!
 //! # Algorithms
 //!
 //! Communication points t_k = start + k·h (as [`crate::master::simulate()`] makes them); inputs
@@ -83,6 +95,9 @@ mod units;
 
 pub use error::SystemError;
 pub use master::SystemSlave;
-pub use plan::{Algorithm, ComponentPlan, Link, Node, OutputPlan, PlanOptions, SystemPlan};
+pub use plan::{
+    Algorithm, ComponentPlan, ExternalInput, InputTarget, Link, Node, OutputPlan, PlanOptions,
+    SystemPlan,
+};
 pub use run::{run, RunOptions, SystemRun};
 pub use units::Conversion;

@@ -74,6 +74,10 @@ pub struct PlanOptions {
     /// Component steps `(component, h_c)` overriding the SSD's `ComponentStep` annotations;
     /// each must be h / N for a whole N.
     pub component_steps: Vec<(String, f64)>,
+    /// System input connectors whose values come from outside at every communication point
+    /// (`cosim run --input`), in the order of those values. They need no bound value; one
+    /// bound all the same is applied before initialization.
+    pub external_inputs: Vec<String>,
 }
 
 /// One component: its FMU, the values applied before initialization, its sub-steps.
@@ -118,6 +122,27 @@ pub struct Link {
     pub connection: String,
 }
 
+/// A system input connector whose value comes from outside at every communication point,
+/// with the component inputs it is connected to.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExternalInput {
+    /// The system connector's name.
+    pub connector: String,
+    /// The component inputs it drives (at least one).
+    pub targets: Vec<InputTarget>,
+}
+
+/// A component input driven by an [`ExternalInput`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct InputTarget {
+    /// Index of the component.
+    pub component: usize,
+    /// The input variable (Real).
+    pub variable: String,
+    /// Conversion from the connector's unit to the variable's (`None`: passed unchanged).
+    pub conversion: Option<Conversion>,
+}
+
 /// One step of the Gauss-Seidel evaluation at a communication point.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Node {
@@ -138,6 +163,8 @@ pub struct SystemPlan {
     pub outputs: Vec<OutputPlan>,
     /// The component-to-component connections.
     pub links: Vec<Link>,
+    /// The external inputs, in the order of [`PlanOptions::external_inputs`].
+    pub inputs: Vec<ExternalInput>,
     /// The algorithm.
     pub algorithm: Algorithm,
     /// For Gauss-Seidel, every output and link once, each after everything it depends on
@@ -178,7 +205,8 @@ impl SystemPlan {
             builder.add_component(c, component)?;
         }
         builder.connect()?;
-        let parameters = builder.parameters()?;
+        let inputs = builder.external_inputs(&options.external_inputs)?;
+        let parameters = builder.parameters(&options.external_inputs)?;
         let substeps = substeps(structure, options)?;
         let order = match options.algorithm {
             Algorithm::Jacobi => Vec::new(),
@@ -201,6 +229,7 @@ impl SystemPlan {
             components,
             outputs: builder.outputs,
             links: builder.links,
+            inputs,
             algorithm: options.algorithm,
             order,
             warnings: builder.warnings,
@@ -234,12 +263,16 @@ enum End<'s, 'p> {
     System(&'s Connector),
 }
 
-/// A system connector's value flowing into a component variable (set before
-/// initialization, like a parameter binding at system level).
+/// A system connector's value flowing into a component variable: set before
+/// initialization, like a parameter binding at system level, and for an external input at
+/// every communication point.
 struct SystemValue<'s> {
     connector: &'s Connector,
     component: usize,
     variable: String,
+    value_type: ValueType,
+    /// From the connector's declared unit to the variable's.
+    conversion: Option<Conversion>,
     connection: String,
 }
 
@@ -593,7 +626,9 @@ impl<'s> Builder<'s> {
                         s.name, s.kind, port.kind
                     )));
                 }
-                self.check_system_type(label, s, &comp_ref, port)?;
+                let conversion = self
+                    .check_system_type(label, s, &comp_ref, port)?
+                    .filter(|_| !connection.suppress_unit_conversion);
                 let system_ref = ConnectorRef {
                     element: None,
                     connector: s.name.clone(),
@@ -609,6 +644,8 @@ impl<'s> Builder<'s> {
                             connector: s,
                             component: index,
                             variable: port.variable.name.clone(),
+                            value_type: port.value_type,
+                            conversion,
                             connection: label.to_owned(),
                         }),
                         source: system_ref,
@@ -631,16 +668,17 @@ impl<'s> Builder<'s> {
         }
     }
 
-    /// A system connector's declared type (if any) against a component port.
+    /// A system connector's declared type (if any) against a component port; the conversion
+    /// from the connector's unit to the port's, if both have one.
     fn check_system_type(
         &self,
         label: &str,
         s: &Connector,
         comp_ref: &ConnectorRef,
         port: &Port,
-    ) -> Result<(), SystemError> {
+    ) -> Result<Option<Conversion>, SystemError> {
         let Some(ty) = &s.ty else {
-            return Ok(());
+            return Ok(None);
         };
         let fits = match (ty, port.value_type) {
             (ConnectorType::Enumeration { .. }, _) => {
@@ -661,23 +699,103 @@ impl<'s> Builder<'s> {
                 to_type: port.type_label.clone(),
             });
         }
-        if let (ConnectorType::Real { unit: Some(name) }, Some(actual)) = (ty, &port.unit) {
-            let declared = Self::unit_ref(name, &[&self.structure.units]);
-            conversion(&declared, actual).map_err(|problem| SystemError::Unit {
-                connection: label.to_owned(),
-                problem: format!(
-                    "system connector '{}' has unit {problem} with {comp_ref}",
-                    s.name
-                ),
-            })?;
+        let (ConnectorType::Real { unit: Some(name) }, Some(actual)) = (ty, &port.unit) else {
+            return Ok(None);
+        };
+        let declared = Self::unit_ref(name, &[&self.structure.units]);
+        conversion(&declared, actual).map_err(|problem| SystemError::Unit {
+            connection: label.to_owned(),
+            problem: format!(
+                "system connector '{}' has unit {problem} with {comp_ref}",
+                s.name
+            ),
+        })
+    }
+
+    /// The system input connectors `names`, each with the component inputs it drives: each
+    /// must be an input connector of the system, connected to at least one component input,
+    /// all of them Real.
+    fn external_inputs(&self, names: &[String]) -> Result<Vec<ExternalInput>, SystemError> {
+        let system = &self.structure.system;
+        let problem = |connector: &str, problem: String| SystemError::ExternalInput {
+            connector: connector.to_owned(),
+            system: system.name.clone(),
+            problem,
+        };
+        let inputs = || {
+            system
+                .connectors
+                .iter()
+                .filter(|c| c.kind == ConnectorKind::Input)
+                .map(|c| &c.name)
+        };
+        let mut planned: Vec<ExternalInput> = Vec::new();
+        for name in names {
+            if planned.iter().any(|p| &p.connector == name) {
+                return Err(problem(name, "given twice".to_owned()));
+            }
+            let Some(connector) = system.connectors.iter().find(|c| &c.name == name) else {
+                return Err(problem(
+                    name,
+                    format!(
+                        "the system has no such connector (its input connectors: {})",
+                        list(inputs())
+                    ),
+                ));
+            };
+            if connector.kind != ConnectorKind::Input {
+                return Err(problem(
+                    name,
+                    format!(
+                        "the connector is {}, not input; only input connectors take a value \
+                         at every communication point (its input connectors: {})",
+                        connector.kind,
+                        list(inputs())
+                    ),
+                ));
+            }
+            let mut targets = Vec::new();
+            for value in self.values.iter().filter(|v| v.connector.name == *name) {
+                let variable = format!(
+                    "{}.{}",
+                    system.components[value.component].name, value.variable
+                );
+                if value.value_type != ValueType::Real {
+                    return Err(problem(
+                        name,
+                        format!(
+                            "it drives {variable} by connection {}, which is not a Real; \
+                             external inputs are Real",
+                            value.connection
+                        ),
+                    ));
+                }
+                targets.push(InputTarget {
+                    component: value.component,
+                    variable: value.variable.clone(),
+                    conversion: value.conversion,
+                });
+            }
+            if targets.is_empty() {
+                return Err(problem(
+                    name,
+                    "the connector is connected to no component input, so its values would \
+                     have no effect"
+                        .to_owned(),
+                ));
+            }
+            planned.push(ExternalInput {
+                connector: name.clone(),
+                targets,
+            });
         }
-        Ok(())
+        Ok(planned)
     }
 
     /// The values set before initialization, per component: component bindings in order,
     /// then system bindings (higher in the hierarchy takes precedence, SSP 1.0), then the
     /// values of system connectors connected to component variables.
-    fn parameters(&mut self) -> Result<Vec<Vec<Assignment>>, SystemError> {
+    fn parameters(&mut self, external: &[String]) -> Result<Vec<Vec<Assignment>>, SystemError> {
         let structure = self.structure;
         let system = &structure.system;
         let mut assignments: Vec<Vec<Assignment>> = vec![Vec::new(); system.components.len()];
@@ -747,15 +865,23 @@ impl<'s> Builder<'s> {
             }
         }
         for value in &self.values {
-            let Some((parameter, units, source)) =
-                connector_values.get(value.connector.name.as_str())
-            else {
+            let name = value.connector.name.as_str();
+            let Some((parameter, units, source)) = connector_values.get(name) else {
+                if external.iter().any(|e| e == name) {
+                    continue;
+                }
+                let or_input = if value.connector.kind == ConnectorKind::Input {
+                    " or its values at every communication point as an external input \
+                     (`cosim run --input`)"
+                } else {
+                    ""
+                };
                 return Err(SystemError::Parameter {
                     parameter: value.connector.name.clone(),
                     source_name: format!("system '{}'", system.name),
                     problem: format!(
                         "the system connector ({}) feeds {}.{} by connection {} but has no value: \
-                         give it one in the system's ParameterBindings",
+                         give it one in the system's ParameterBindings{or_input}",
                         value.connector.kind,
                         system.components[value.component].name,
                         value.variable,

@@ -4,7 +4,7 @@ use std::collections::HashMap;
 use std::path::Path;
 
 use crate::importer::Fmu;
-use crate::master::{simulate, SimulationSpec};
+use crate::master::{simulate, InputTable, SimulationSpec};
 use crate::ssp;
 
 use super::error::SystemError;
@@ -25,6 +25,9 @@ pub struct RunOptions {
     pub algorithm: Algorithm,
     /// Component steps `(component, h_c)`, overriding the SSD's annotations.
     pub component_steps: Vec<(String, f64)>,
+    /// Values of system input connectors, one column each (named like the connector),
+    /// applied at every communication point as [`simulate()`] applies a single FMU's.
+    pub input: Option<InputTable>,
 }
 
 impl Default for RunOptions {
@@ -35,6 +38,7 @@ impl Default for RunOptions {
             step: None,
             algorithm: Algorithm::Jacobi,
             component_steps: Vec::new(),
+            input: None,
         }
     }
 }
@@ -110,6 +114,11 @@ pub fn run(path: impl AsRef<Path>, options: &RunOptions) -> Result<SystemRun, Sy
             algorithm: options.algorithm,
             step,
             component_steps: options.component_steps.clone(),
+            external_inputs: options
+                .input
+                .as_ref()
+                .map(|t| t.names().to_vec())
+                .unwrap_or_default(),
         },
     )?;
     let mut warnings = ssp.warnings.clone();
@@ -123,7 +132,7 @@ pub fn run(path: impl AsRef<Path>, options: &RunOptions) -> Result<SystemRun, Sy
         }
     }
     let mut slave = SystemSlave::new(plan, &fmus, start, stop)?;
-    let rows = simulate(&mut slave, None, &spec)?;
+    let rows = simulate(&mut slave, options.input.as_ref(), &spec)?;
     slave.terminate()?;
     let names = std::iter::once("time".to_owned())
         .chain(slave.output_names())

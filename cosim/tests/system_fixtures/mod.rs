@@ -13,7 +13,6 @@ use std::path::{Path, PathBuf};
 #[allow(unused_imports)]
 pub use importer_fixtures::{assert_mentions, two_link_arm, write_zip, Entry};
 
-use cosim::ssp::SystemStructure;
 use cosim::system::{Algorithm, PlanOptions, SystemError, SystemPlan};
 use model_description::ModelDescription;
 
@@ -239,31 +238,19 @@ pub fn box_component(name: &str, extra: &str) -> String {
 }
 
 /// Reads the SSD `text` (with a placeholder `box.fmu` next to it) and plans it with Box
-/// for every component.
-pub fn plan_with(
+/// for every component, a 1 ms step and the system input connectors `external_inputs`.
+pub fn plan_full(
     text: &str,
     algorithm: Algorithm,
     component_steps: &[(&str, f64)],
+    external_inputs: &[&str],
 ) -> Result<SystemPlan, SystemError> {
     let dir = SystemDir::new(text, &[("box.fmu", b"placeholder")]);
     let ssp = cosim::ssp::read(dir.ssd())?;
-    plan_structure(&ssp.structure, algorithm, component_steps)
-}
-
-/// [`plan_with`] with Gauss-Seidel and no component steps.
-pub fn plan(text: &str) -> Result<SystemPlan, SystemError> {
-    plan_with(text, Algorithm::GaussSeidel, &[])
-}
-
-/// Plans `structure` with Box for every component and a 1 ms step.
-pub fn plan_structure(
-    structure: &SystemStructure,
-    algorithm: Algorithm,
-    component_steps: &[(&str, f64)],
-) -> Result<SystemPlan, SystemError> {
-    let descriptions = vec![box_md(); structure.system.components.len()];
+    let descriptions = vec![box_md(); ssp.structure.system.components.len()];
+    let owned = |names: &[&str]| names.iter().map(|n| (*n).to_owned()).collect();
     SystemPlan::new(
-        structure,
+        &ssp.structure,
         &descriptions,
         &PlanOptions {
             algorithm,
@@ -272,6 +259,26 @@ pub fn plan_structure(
                 .iter()
                 .map(|(n, h)| ((*n).to_owned(), *h))
                 .collect(),
+            external_inputs: owned(external_inputs),
         },
     )
+}
+
+/// [`plan_full`] without external inputs.
+pub fn plan_with(
+    text: &str,
+    algorithm: Algorithm,
+    component_steps: &[(&str, f64)],
+) -> Result<SystemPlan, SystemError> {
+    plan_full(text, algorithm, component_steps, &[])
+}
+
+/// [`plan_with`] with Gauss-Seidel and no component steps.
+pub fn plan(text: &str) -> Result<SystemPlan, SystemError> {
+    plan_with(text, Algorithm::GaussSeidel, &[])
+}
+
+/// [`plan`] with the system input connectors `inputs` as external inputs.
+pub fn plan_inputs(text: &str, inputs: &[&str]) -> Result<SystemPlan, SystemError> {
+    plan_full(text, Algorithm::GaussSeidel, &[], inputs)
 }
