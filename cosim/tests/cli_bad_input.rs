@@ -246,3 +246,62 @@ fn bad_input_with_the_plant_fmu_is_named() {
         &["friction", "stribeck", "coulomb-viscous"],
     );
 }
+
+/// Every file under `dir` with its bytes.
+fn snapshot(dir: &Path) -> Vec<(PathBuf, Vec<u8>)> {
+    let mut files = Vec::new();
+    let mut pending = vec![dir.to_owned()];
+    while let Some(d) = pending.pop() {
+        for entry in std::fs::read_dir(&d).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                pending.push(path);
+            } else {
+                let bytes = std::fs::read(&path).unwrap();
+                files.push((path, bytes));
+            }
+        }
+    }
+    files.sort();
+    files
+}
+
+#[test]
+fn a_failed_ilc_run_leaves_the_earlier_results_as_they_were() {
+    let Some(fmu) = fmu() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let fmu = fmu.to_str().unwrap();
+    let (code, stderr) = cosim(
+        &["ilc", "--fmu", fmu, "--trials", "2", "--out", "r"],
+        dir.path(),
+    );
+    assert_eq!(code, 0, "{stderr}");
+    let before = snapshot(&dir.path().join("r"));
+    assert!(
+        before.iter().any(|(p, _)| p.ends_with("summary.csv"))
+            && before
+                .iter()
+                .any(|(p, _)| p.ends_with("trials/trial_0002.csv")),
+        "{before:?}"
+    );
+    // A q_d of 1e200 rad: accepted as a trajectory, but the trial cannot run.
+    let mut huge = String::from("time,q1,q2\n");
+    for k in 0..=100 {
+        let t = f64::from(k) / 100.0;
+        let c = (2.0 * std::f64::consts::PI * t).cos();
+        huge += &format!("{t},{},{c}\n", -1e200 * c);
+    }
+    std::fs::write(dir.path().join("huge.csv"), huge).unwrap();
+    for (extra, wanted) in [
+        (&["--step", "0.0003"][..], "not a whole number of steps"),
+        (&["--trajectory", "huge.csv"][..], "trial 1"),
+    ] {
+        let mut args = vec!["ilc", "--fmu", fmu, "--trials", "2", "--out", "r"];
+        args.extend_from_slice(extra);
+        fails_naming(&args, dir.path(), &[wanted]);
+        assert!(
+            snapshot(&dir.path().join("r")) == before,
+            "cosim {args:?} changed r/"
+        );
+    }
+}

@@ -185,14 +185,14 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
         .out
         .clone()
         .unwrap_or_else(|| Path::new("results").join(args.friction.name()));
-    let mut results = match &memory {
-        Some(m) => ResultsDir::resume(&dir, n, m.trials())?,
-        None => ResultsDir::create(&dir, n)?,
-    };
     let resumed = memory.as_ref().map(|m| m.trials());
     let experiment = arm_experiment_with_law(&fmu, "plant", trajectory, &config, law, memory);
     let mut experiment = experiment
         .with_context(|| format!("cannot set up the ILC experiment on {}", args.fmu.display()))?;
+    let mut results = match resumed {
+        Some(m) => ResultsDir::resume(&dir, n, m)?,
+        None => ResultsDir::create(&dir, n)?,
+    };
     let done = experiment.controller().memory().trials();
     if let Some(m) = resumed {
         eprintln!("resuming after trial {m}");

@@ -76,21 +76,33 @@ pub struct ResultsDir {
     dir: PathBuf,
     n_joints: usize,
     rows: Vec<SummaryRow>,
+    /// Whether the files of an earlier experiment are still to be removed (by the first
+    /// [`ResultsDir::record_trial`] of a new one).
+    earlier: bool,
 }
 
 impl ResultsDir {
-    /// Prepares `dir` for a new experiment: creates it and `trials/`, and removes the files
-    /// of an earlier experiment (`summary.csv`, `memory.json`, `trials/trial_*.csv`, plots).
+    /// Prepares `dir` for a new experiment: creates it and `trials/`. The files of an
+    /// earlier experiment there (`summary.csv`, `memory.json`, `trials/trial_*.csv`, plots)
+    /// are removed when the first trial is recorded, so a run that fails or is stopped
+    /// before it completes a trial leaves them as they were.
     pub fn create(dir: &Path, n_joints: usize) -> Result<Self, ResultsError> {
-        let results = Self::open(dir, n_joints)?;
+        Ok(Self {
+            earlier: true,
+            ..Self::open(dir, n_joints)?
+        })
+    }
+
+    /// Removes the files of an earlier experiment.
+    fn remove_earlier(&self) -> Result<(), ResultsError> {
         let stale = [
-            results.summary_path(),
-            results.memory_path(),
-            dir.join("error_vs_trial.png"),
-            dir.join("errors.png"),
-            dir.join("inputs.png"),
+            self.summary_path(),
+            self.memory_path(),
+            self.dir.join("error_vs_trial.png"),
+            self.dir.join("errors.png"),
+            self.dir.join("inputs.png"),
         ];
-        for path in stale.iter().chain(&results.trial_files()?) {
+        for path in stale.iter().chain(&self.trial_files()?) {
             match std::fs::remove_file(path) {
                 Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
                     return Err(ResultsError::Dir {
@@ -101,7 +113,7 @@ impl ResultsDir {
                 _ => {}
             }
         }
-        Ok(results)
+        Ok(())
     }
 
     /// Opens `dir` to continue an experiment whose memory has `completed` trials: keeps the
@@ -139,6 +151,7 @@ impl ResultsDir {
             dir: dir.to_owned(),
             n_joints,
             rows: Vec::new(),
+            earlier: false,
         })
     }
 
@@ -171,12 +184,17 @@ impl ResultsDir {
 
     /// Persists one completed trial: its samples (if `samples` is given), the summary with
     /// the new `row`, then `memory` (already updated by the learning law), each atomically.
+    /// The first trial of a new experiment first removes the earlier one's files.
     pub fn record_trial(
         &mut self,
         row: SummaryRow,
         samples: Option<(&TrialRecord, &Measured)>,
         memory: &TrialMemory,
     ) -> Result<(), ResultsError> {
+        if self.earlier {
+            self.remove_earlier()?;
+            self.earlier = false;
+        }
         if let Some((record, measured)) = samples {
             write_atomically(&self.trial_path(row.trial), |out: &mut dyn Write| {
                 write_trial_csv(out, record, measured)
@@ -369,8 +387,13 @@ mod tests {
             .record_trial(row(1), Some((&record, &measured)), &memory())
             .unwrap();
         assert!(results.trial_path(1).exists() && results.memory_path().exists());
-        let fresh = ResultsDir::create(dir.path(), 2).unwrap();
+        // A new experiment keeps them until it has a trial of its own.
+        let mut fresh = ResultsDir::create(dir.path(), 2).unwrap();
+        assert!(fresh.trial_path(1).exists() && fresh.summary_path().exists());
+        assert!(fresh.memory_path().exists());
+        fresh.record_trial(row(1), None, &memory()).unwrap();
         assert!(!fresh.trial_path(1).exists());
-        assert!(!fresh.summary_path().exists() && !fresh.memory_path().exists());
+        let summary = std::fs::read_to_string(fresh.summary_path()).unwrap();
+        assert_eq!(summary.lines().count(), 2, "{summary}");
     }
 }
