@@ -1,5 +1,7 @@
 //! Atomic file writes: write a temporary file in the target's directory, fsync it, rename
 //! it over the target. Readers see either the old or the complete new file, never a part.
+//! What is not a file is not replaced: a symbolic link is followed to the file it names,
+//! and a device, FIFO or socket (`/dev/null`, a named pipe) is written to.
 
 use crate::error::{ControllerError, Result};
 use std::fs::{self, File, OpenOptions};
@@ -10,9 +12,11 @@ use std::sync::atomic::{AtomicU64, Ordering};
 /// Writes `path` atomically with the bytes `write` produces.
 ///
 /// The content goes to a hidden temporary file `.<name>.tmp-<pid>-<n>` in the same
-/// directory, which is flushed and fsynced, then renamed over `path`; the directory is then
-/// fsynced (best effort) so the rename is durable. If `write` or any step fails, the
-/// temporary file is removed and `path` is left as it was.
+/// directory as the file, which is flushed and fsynced, then renamed over it; the directory
+/// is then fsynced (best effort) so the rename is durable. If `write` or any step fails, the
+/// temporary file is removed and the file is left as it was. A symbolic link at `path`
+/// stays and the file it names (which need not exist yet) is replaced; a device, FIFO or
+/// socket at `path` is opened and written to, since it has no content to keep.
 pub fn write_atomically(
     path: &Path,
     write: impl FnOnce(&mut dyn Write) -> io::Result<()>,
@@ -21,12 +25,51 @@ pub fn write_atomically(
         path: path.to_owned(),
         source,
     };
-    let name = path.file_name().ok_or_else(|| {
-        wrap(io::Error::new(
-            io::ErrorKind::InvalidInput,
-            "the path has no file name",
-        ))
-    })?;
+    let target = match fs::metadata(path) {
+        Ok(m) if m.is_file() => fs::canonicalize(path).map_err(wrap)?,
+        // A directory stays `path`: the rename fails and names it.
+        Ok(m) if !m.is_dir() => return write_in_place(path, write).map_err(wrap),
+        Err(e) if e.kind() == io::ErrorKind::NotFound => link_target(path).map_err(wrap)?,
+        Ok(_) | Err(_) => path.to_owned(),
+    };
+    replace(&target, write).map_err(wrap)
+}
+
+/// Writes `path`, which is not a regular file, in place.
+fn write_in_place(
+    path: &Path,
+    write: impl FnOnce(&mut dyn Write) -> io::Result<()>,
+) -> io::Result<()> {
+    let mut out = BufWriter::new(OpenOptions::new().write(true).open(path)?);
+    write(&mut out)?;
+    out.flush()
+}
+
+/// Where a file written at `path`, which does not exist, goes: `path` itself, or the
+/// (missing) file a dangling symbolic link there names.
+fn link_target(path: &Path) -> io::Result<PathBuf> {
+    let mut path = path.to_owned();
+    // The kernel's limit (MAXSYMLINKS) on links followed in one lookup.
+    for _ in 0..40 {
+        match fs::symlink_metadata(&path) {
+            Ok(m) if m.file_type().is_symlink() => {
+                let link = fs::read_link(&path)?;
+                path = match path.parent() {
+                    Some(dir) => dir.join(link),
+                    None => link,
+                };
+            }
+            _ => return Ok(path),
+        }
+    }
+    Err(io::Error::other("too many levels of symbolic links"))
+}
+
+/// Replaces the file `path` (not a link) atomically, as [`write_atomically`] describes.
+fn replace(path: &Path, write: impl FnOnce(&mut dyn Write) -> io::Result<()>) -> io::Result<()> {
+    let name = path
+        .file_name()
+        .ok_or_else(|| io::Error::new(io::ErrorKind::InvalidInput, "the path has no file name"))?;
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_owned(),
         _ => PathBuf::from("."),
@@ -50,7 +93,7 @@ pub fn write_atomically(
     if let Err(source) = result {
         // The temporary file may not exist (open failed); nothing else to clean up.
         let _ = fs::remove_file(&tmp);
-        return Err(wrap(source));
+        return Err(source);
     }
     if let Ok(d) = File::open(&dir) {
         // Durability of the rename; not all filesystems support fsync on directories.
