@@ -191,23 +191,8 @@ impl Model for IlcControllerModel {
                     .map_err(|e| Failure::error(format!("cannot compute the outputs: {e}")))?,
             ),
         };
-        let h = controller.step_size();
-        let steps = controller.steps();
-        let k = (time / h).round();
-        let tolerance = TIME_TOLERANCE * time.abs().max(1.0);
-        if !(k >= 0.0 && (time - k * h).abs() <= tolerance) {
-            return Err(Failure::error(format!(
-                "t = {time} is not on the grid of the learned table (step h = {h})"
-            )));
-        }
-        if k > steps as f64 {
-            return Err(Failure::error(format!(
-                "t = {time} is past the end of the learned table (t_N = {})",
-                steps as f64 * h
-            )));
-        }
-        let k = k as usize;
-        let t_k = k as f64 * h;
+        let k = grid_point(controller, time)?;
+        let t_k = k as f64 * controller.step_size();
         let (q, dq) = inputs.split_at(2);
         let mut tau = [0.0; 2];
         controller
@@ -217,15 +202,20 @@ impl Model for IlcControllerModel {
     }
 
     /// Nothing evolves between communication points; τ is computed from the inputs at the
-    /// new time.
+    /// new time, which must be a grid point of the table (refused here, not at the next
+    /// fmi2GetReal, so that a step the controller cannot end is not reported as done).
     fn do_step(
         &mut self,
-        _time: f64,
-        _h: f64,
+        time: f64,
+        h: f64,
         _inputs: &[f64],
         _log: &mut Vec<Record>,
     ) -> CallResult {
-        Ok(())
+        let controller = self
+            .controller
+            .as_ref()
+            .ok_or_else(|| Failure::fatal("controller missing after initialization"))?;
+        grid_point(controller, time + h).map(|_| ())
     }
 
     fn save(&self) -> Option<()> {
@@ -250,6 +240,27 @@ impl Model for IlcControllerModel {
     fn read_dynamic(_: &mut Reader<'_>) -> Result<(), String> {
         Ok(())
     }
+}
+
+/// The grid point k with t_k = k h = `time` (within `TIME_TOLERANCE`), which must lie in
+/// the learned table (k ≤ N).
+fn grid_point(controller: &IlcController, time: f64) -> CallResult<usize> {
+    let h = controller.step_size();
+    let steps = controller.steps();
+    let k = (time / h).round();
+    let tolerance = TIME_TOLERANCE * time.abs().max(1.0);
+    if !(k >= 0.0 && (time - k * h).abs() <= tolerance) {
+        return Err(Failure::error(format!(
+            "t = {time} is not on the grid of the learned table (step h = {h})"
+        )));
+    }
+    if k > steps as f64 {
+        return Err(Failure::error(format!(
+            "t = {time} is past the end of the learned table (t_N = {})",
+            steps as f64 * h
+        )));
+    }
+    Ok(k as usize)
 }
 
 fmi_export::export_fmi2_cs!(IlcControllerModel);

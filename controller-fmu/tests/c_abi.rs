@@ -2,7 +2,8 @@
 //! bitwise for the same inputs and memory, when stepped like an importer does (t += h);
 //! pure PD + q̈_d without a memory (checked against the formula), also on a trajectory from
 //! `resources/trajectory.csv` (a sampled cubic, which the splines reproduce exactly);
-//! mismatching gains, off-grid times and bad resources are refused with a message.
+//! mismatching gains, steps that end off the grid or past the table and bad resources are
+//! refused with a message.
 
 mod support;
 
@@ -74,9 +75,8 @@ fn torques_equal_the_library_controller_bitwise_with_the_memory_from_resources()
         }
     }
     assert!(max_tau > 1.0, "the feedforward contributes ({max_tau})");
-    // Past the end of the table: an error naming it.
-    assert_eq!(fmu.step(t, H), OK);
-    assert_eq!(fmu.get(&["tau1"]), Err(ERROR));
+    // A step past the end of the table: an error naming it.
+    assert_eq!(fmu.step(t, H), ERROR);
     assert!(fmu.messages().iter().any(|m| m.contains("past the end")));
 }
 
@@ -125,11 +125,25 @@ fn gains_other_than_the_memory_s_are_refused_at_initialization() {
 
 #[test]
 fn off_grid_times_and_bad_resources_are_errors() {
+    // A step must end on the grid of the table, within it; a step of several h is one.
     let fmu = Fmu::new(None).unwrap();
     assert_eq!(fmu.initialize(), OK);
-    assert_eq!(fmu.step(0.0, 0.4 * H), OK);
-    assert_eq!(fmu.get(&["tau1"]), Err(ERROR));
-    assert!(fmu.messages().iter().any(|m| m.contains("not on the grid")));
+    assert_eq!(fmu.step(0.0, 0.4 * H), ERROR);
+    assert!(fmu
+        .messages()
+        .iter()
+        .any(|m| m.contains("t = 0.0004 is not on the grid")));
+    let fmu = Fmu::new(None).unwrap();
+    assert_eq!(fmu.initialize(), OK);
+    assert_eq!(fmu.step(0.0, 3.0 * H), OK);
+    assert!(fmu.get(&["tau1"]).is_ok());
+    assert_eq!(fmu.step(3.0 * H, 1.0 - 3.0 * H), OK);
+    assert!(fmu.get(&["tau1"]).is_ok());
+    assert_eq!(fmu.step(1.0, H), ERROR);
+    assert!(fmu
+        .messages()
+        .iter()
+        .any(|m| m.contains("past the end of the learned table (t_N = 1)")));
 
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("memory.json"), "{ not json").unwrap();
@@ -237,8 +251,7 @@ fn a_trajectory_in_the_resources_is_the_default_and_is_followed() {
             t += H;
         }
     }
-    assert_eq!(fmu.step(t, H), OK);
-    assert_eq!(fmu.get(&["tau1"]), Err(ERROR), "past the trajectory's end");
+    assert_eq!(fmu.step(t, H), ERROR, "past the trajectory's end");
 }
 
 #[test]

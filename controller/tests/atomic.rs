@@ -19,15 +19,24 @@ fn a_link_stays_and_the_file_it_names_is_replaced() {
     fs::write(&file, "old").unwrap();
     symlink("result.csv", &link).unwrap();
     write(&link, "new");
-    assert!(fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
+    assert!(fs::symlink_metadata(&link)
+        .unwrap()
+        .file_type()
+        .is_symlink());
     assert_eq!(fs::read_to_string(&file).unwrap(), "new");
     // A dangling link (through a second link) gets the file it names.
-    let (missing, chain) = (dir.path().join("sub").join("run.csv"), dir.path().join("chain"));
+    let (missing, chain) = (
+        dir.path().join("sub").join("run.csv"),
+        dir.path().join("chain"),
+    );
     fs::create_dir(dir.path().join("sub")).unwrap();
     symlink("sub/link", &chain).unwrap();
     symlink("run.csv", dir.path().join("sub").join("link")).unwrap();
     write(&chain, "first");
-    assert!(fs::symlink_metadata(&chain).unwrap().file_type().is_symlink());
+    assert!(fs::symlink_metadata(&chain)
+        .unwrap()
+        .file_type()
+        .is_symlink());
     assert_eq!(fs::read_to_string(&missing).unwrap(), "first");
     let mut names: Vec<_> = fs::read_dir(dir.path().join("sub"))
         .unwrap()
@@ -44,16 +53,28 @@ fn a_device_or_fifo_is_written_to_not_replaced() {
     let null = dir.path().join("null");
     symlink("/dev/null", &null).unwrap();
     write(&null, "discarded");
-    assert!(fs::symlink_metadata(&null).unwrap().file_type().is_symlink());
-    assert!(fs::metadata("/dev/null").unwrap().file_type().is_char_device());
+    assert!(fs::symlink_metadata(&null)
+        .unwrap()
+        .file_type()
+        .is_symlink());
+    assert!(fs::metadata("/dev/null")
+        .unwrap()
+        .file_type()
+        .is_char_device());
     let fifo = dir.path().join("pipe");
-    let made = std::process::Command::new("mkfifo").arg(&fifo).status().unwrap();
+    let made = std::process::Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap();
     assert!(made.success());
     let reader = {
         let fifo = fifo.clone();
         std::thread::spawn(move || {
             let mut text = String::new();
-            fs::File::open(&fifo).unwrap().read_to_string(&mut text).unwrap();
+            fs::File::open(&fifo)
+                .unwrap()
+                .read_to_string(&mut text)
+                .unwrap();
             text
         })
     };
