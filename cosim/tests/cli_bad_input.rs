@@ -195,6 +195,19 @@ fn bad_input_with_the_plant_fmu_is_named() {
         &["glue", "stribeck"],
     );
     fails_naming(&["simulate", f, "--param", "q1=1"], cwd, &["q1"]);
+    // An input the master drives at every step cannot also be a parameter.
+    let driven = "cannot be set by a parameter assignment: it is an input the master sets";
+    fails_naming(
+        &["ilc", "--fmu", f, "--param", "tau1=100"],
+        cwd,
+        &["'tau1'", driven],
+    );
+    std::fs::write(cwd.join("tau.csv"), "time,tau2\n0,1\n").unwrap();
+    fails_naming(
+        &["simulate", f, "--input", "tau.csv", "--param", "tau2=3"],
+        cwd,
+        &["'tau2'", driven],
+    );
     fails_naming(
         &["simulate", f, "--start", "1", "--stop", "0.5"],
         cwd,

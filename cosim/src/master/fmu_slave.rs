@@ -84,18 +84,26 @@ pub struct FmuSlave {
 impl FmuSlave {
     /// Instantiates `fmu` as `name`, applies the parameters, initializes, and (for
     /// [`Restart::RestoreState`]) saves the initial state. Errors name the variable that is
-    /// unknown, not a Real, or not an input, and the FMI call that failed.
+    /// unknown, not a Real, or not an input, a parameter assignment of one of the inputs
+    /// (which [`Slave::set_inputs`] overwrites at every communication point), and the FMI
+    /// call that failed.
     pub fn new(fmu: &Fmu, name: &str, setup: SlaveSetup) -> Result<Self, ImportError> {
         for input in &setup.inputs {
             let variable = fmu.variable(input)?;
-            if variable.causality != Causality::Input {
-                return Err(ImportError::NotSettable {
-                    variable: input.clone(),
-                    causality: variable.causality,
-                    variability: variable.variability,
-                    when: "as an input (its causality is not input)",
-                });
-            }
+            let when = if variable.causality != Causality::Input {
+                "as an input (its causality is not input)"
+            } else if setup.parameters.iter().any(|a| &a.name == input) {
+                "by a parameter assignment: it is an input the master sets at every \
+                 communication point"
+            } else {
+                continue;
+            };
+            return Err(ImportError::NotSettable {
+                variable: input.clone(),
+                causality: variable.causality,
+                variability: variable.variability,
+                when,
+            });
         }
         let inputs = fmu.refs(ValueType::Real, &str_refs(&setup.inputs))?;
         let outputs = fmu.refs(ValueType::Real, &str_refs(&setup.outputs))?;
