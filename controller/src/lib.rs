@@ -22,7 +22,7 @@ pub mod trajectory;
 
 pub use control::Controller;
 pub use error::{ControllerError, Result};
-pub use grid::grid_steps;
+pub use grid::{grid_steps, MAX_STEPS};
 pub use ilc::{IlcController, IlcSettings};
 pub use law::{ArimotoLaw, LawKind, LearningLaw};
 pub use memory::{MemorySettings, TrialMemory};

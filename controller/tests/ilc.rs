@@ -285,6 +285,9 @@ fn grid_steps_counts_whole_steps_only() {
     assert!(grid_steps(1.0, -1e-3).is_err());
     assert!(grid_steps(f64::NAN, 1e-3).is_err());
     assert!(grid_steps(1e-4, 1e-3).is_err());
+    assert_eq!(grid_steps(1.0, 1e-7).unwrap(), 10_000_000);
+    let err = grid_steps(1.0, 1e-9).unwrap_err().to_string();
+    assert!(err.contains("1e9 steps, more than the 10000000"), "{err}");
 }
 
 /// A user law: v ← v/2 + e (joint by joint), to check that custom laws plug in.

@@ -38,7 +38,7 @@ pub enum MasterError {
         joints: usize,
     },
     /// A simulation setting is invalid.
-    #[error("invalid simulation setting {name} = {value}: {reason}")]
+    #[error("invalid simulation setting {name} = {value:?}: {reason}")]
     Setting {
         /// The setting (`step`, `stop`, ...).
         name: &'static str,

@@ -9,6 +9,7 @@ use super::error::MasterError;
 use super::input::InputTable;
 use super::slave::Slave;
 use crate::importer::{Fmu, ValueType};
+use controller::MAX_STEPS;
 use model_description::Causality;
 
 /// Relative tolerance below which two communication points count as equal (FMPy's
@@ -52,7 +53,8 @@ impl SimulationSpec {
         }
     }
 
-    /// Checks the settings: finite, start < stop, 0 < h.
+    /// Checks the settings: finite, start < stop, 0 < h, at most
+    /// [`controller::MAX_STEPS`] steps.
     pub fn validate(&self) -> Result<(), MasterError> {
         let bad = |name, value, reason| {
             Err(MasterError::Setting {
@@ -72,6 +74,14 @@ impl SimulationSpec {
         }
         if !(self.step.is_finite() && self.step > 0.0) {
             return bad("step", self.step, "must be positive and finite");
+        }
+        if (self.stop - self.start) / self.step > MAX_STEPS as f64 {
+            return bad(
+                "step",
+                self.step,
+                "gives more than 10000000 communication steps (controller::MAX_STEPS) \
+                 from start to stop",
+            );
         }
         Ok(())
     }
@@ -241,9 +251,20 @@ mod tests {
             (spec(1.0, -1e-3, true), "step = -0.001"),
             (spec(1.0, f64::NAN, true), "step = NaN"),
             (spec(0.0, 0.1, true), "stop = 0"),
+            (spec(1.0, 1e-300, true), "step = 1e-300"),
         ] {
             let err = simulate(&mut slave, None, &s).unwrap_err().to_string();
             assert!(err.contains(want), "{err}");
         }
+        // The limit is allowed, one more step is not; the message states the limit.
+        assert!(spec(1.0, 1.0 / MAX_STEPS as f64, true).validate().is_ok());
+        let err = spec(1.0, 1.0 / (MAX_STEPS + 1) as f64, true)
+            .validate()
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains(&format!("more than {MAX_STEPS} communication steps")),
+            "{err}"
+        );
     }
 }
