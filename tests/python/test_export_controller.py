@@ -220,8 +220,14 @@ def test_a_resumed_run_exports_the_memory_its_last_trial_ran_with(exported):
 def test_a_bad_template_is_refused_before_any_trial(exported, tmp_path):
     not_a_zip = tmp_path / "broken.fmu"
     not_a_zip.write_text("not a zip")
+    no_binary = tmp_path / "no-binary.fmu"
+    with zipfile.ZipFile(exported["template"]) as tpl, zipfile.ZipFile(no_binary, "w") as out:
+        for name in tpl.namelist():
+            if not name.startswith("binaries/"):
+                out.writestr(name, tpl.read(name))
     cases = [(exported["arm"], "modelIdentifier is `TwoLinkArm`, not `IlcController`"),
              (not_a_zip, "not an FMU (zip archive)"),
+             (no_binary, "no binaries/linux64/IlcController.so"),
              (tmp_path / "missing.fmu", "cannot read it")]
     for template, message in cases:
         out = tmp_path / f"results-{template.name}"

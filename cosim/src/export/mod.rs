@@ -33,6 +33,7 @@
 //! completed (the last row of `summary.csv`); a run that completes no trial (e.g. resumed
 //! with `--trials` already reached) exports nothing and is an error.
 
+use crate::importer::PLATFORM;
 use controller::{CsvTrajectory, PaperTrajectory, Trajectory, TrialMemory};
 use model_description::{DefaultExperiment, ModelDescription, VariableType};
 use std::io::{Cursor, Read, Write};
@@ -145,6 +146,16 @@ impl ControllerExport {
                 "{found}, not `{MODEL_IDENTIFIER}`: the template must be IlcController.fmu as \
                  `cargo xtask fmu` builds it"
             )));
+        }
+        let (platform, extension) = PLATFORM;
+        let binary = format!("binaries/{platform}/{MODEL_IDENTIFIER}.{extension}");
+        match zip.by_name(&binary) {
+            Ok(entry) if entry.size() > 0 => {}
+            _ => {
+                return Err(bad(format!(
+                    "no {binary}: the exported FMU could not run on this platform"
+                )))
+            }
         }
         for name in PARAMETERS.iter().chain(&[TRAJECTORY_PARAMETER]) {
             if description.variable(name).is_none() {
