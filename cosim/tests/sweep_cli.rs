@@ -1,8 +1,9 @@
 //! `cosim sweep` and `cosim sweep-merge` as a user runs them: three shards merged in any
 //! order give byte for byte the files of one unsharded run (on a different number of
 //! workers), each shard holds exactly its round-robin slice, shards of different sweeps or
-//! incomplete sets of shards are refused, and bad specifications exit non-zero with a
-//! message naming the problem. The runs need TwoLinkArm.fmu (`ILCOSIM_FMU` or
+//! incomplete sets of shards are refused, shards whose table contradicts their spec are
+//! refused by file, line and column, and bad specifications exit non-zero with a message
+//! naming the problem. The runs need TwoLinkArm.fmu (`ILCOSIM_FMU` or
 //! `target/fmu/TwoLinkArm.fmu`) and are skipped with a printed reason without it.
 
 use std::path::{Path, PathBuf};
@@ -212,4 +213,103 @@ fn bad_specifications_name_the_problem() {
     }
     let err = fails(&["sweep", "--fmu", "/nonexistent/x.fmu", "--out", out]);
     assert!(err.contains("/nonexistent/x.fmu"), "{err}");
+}
+
+/// The cells of column `name` of a sweep.csv.
+fn column(dir: &Path, name: &str) -> Vec<String> {
+    let text = read(&dir.join("sweep.csv"));
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let c = header.iter().position(|h| *h == name).unwrap();
+    lines
+        .map(|l| l.split(',').nth(c).unwrap().to_owned())
+        .collect()
+}
+
+/// Replaces cell `column` (0-based) of line `line` (1-based, the header is line 1) of
+/// `dir/sweep.csv`; returns the original text.
+fn edit_cell(dir: &Path, line: usize, column: usize, value: &str) -> String {
+    let path = dir.join("sweep.csv");
+    let text = read(&path);
+    let edited: Vec<String> = text
+        .lines()
+        .enumerate()
+        .map(|(i, l)| {
+            if i + 1 != line {
+                return l.to_owned();
+            }
+            let mut cells: Vec<&str> = l.split(',').collect();
+            cells[column] = value;
+            cells.join(",")
+        })
+        .collect();
+    std::fs::write(&path, edited.join("\n") + "\n").unwrap();
+    text
+}
+
+#[test]
+fn merge_refuses_rows_that_contradict_the_spec() {
+    let Some(fmu) = fmu("merge_refuses_rows_that_contradict_the_spec") else {
+        return;
+    };
+    let fmu = fmu.to_str().unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = |name: &str| tmp.path().join(name).to_str().unwrap().to_owned();
+    let (s1, s2, merged) = (dir("s1"), dir("s2"), dir("merged"));
+    // Sets 0 and 1 (m1 = -1) fail: their rows have empty metrics and a reason, and merge.
+    for (shard, out) in [("1/2", &s1), ("2/2", &s2)] {
+        ok(&[
+            "sweep",
+            "--fmu",
+            fmu,
+            "--trials",
+            "2",
+            "--param",
+            "m1=-1,4.5",
+            "--param",
+            "ilc.lambda=2,3",
+            "--shard",
+            shard,
+            "--out",
+            out,
+        ]);
+    }
+    ok(&["sweep-merge", &s1, &s2, "--out", &merged]);
+    let failures = column(Path::new(&merged), "failure");
+    assert!(
+        !failures[0].is_empty() && !failures[1].is_empty(),
+        "{failures:?}"
+    );
+    assert!(
+        failures[2].is_empty() && failures[3].is_empty(),
+        "{failures:?}"
+    );
+
+    // s2 holds sets 1 and 3; set 3 (line 3) has m1 = 4.5, λ = 3.
+    let s2_path = Path::new(&s2);
+    for (column, value, want) in [
+        (
+            1,
+            "99",
+            "line 3: m1 `99` is not the value of set 3 in sweep.json, 4.5",
+        ),
+        (
+            2,
+            "2",
+            "line 3: ilc.lambda `2` is not the value of set 3 in sweep.json, 3.0",
+        ),
+        (
+            5,
+            "NaN",
+            "line 3: error_l1_final `NaN` is not a finite number",
+        ),
+        (6, "nan", "line 3: reduction `nan` is not a finite number"),
+        (3, "0.2x", "line 3: error_l1_trial1 `0.2x` is not a number"),
+    ] {
+        let original = edit_cell(s2_path, 3, column, value);
+        let err = fails(&["sweep-merge", &s1, &s2, "--out", &merged]);
+        assert!(err.contains("s2/sweep.csv") && err.contains(want), "{err}");
+        std::fs::write(s2_path.join("sweep.csv"), original).unwrap();
+    }
+    ok(&["sweep-merge", &s1, &s2, "--out", &merged]);
 }

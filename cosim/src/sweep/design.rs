@@ -113,9 +113,26 @@ fn spaced(lo: f64, hi: f64, n: usize) -> Vec<f64> {
         .collect()
 }
 
-/// Number of parameter sets of `design` over `params`; errors for an empty design or a
-/// grid too large to index.
+/// Number of parameter sets of `design` over `params`; errors for an empty design, a grid
+/// too large to index, and axes that do not fit the design (no values, or a uniform range
+/// in a grid — only a hand-made spec has those), so that [`set_values`] can compute every
+/// set below the count.
 pub fn set_count(params: &[SweptParam], design: Design) -> Result<u64, SweepError> {
+    let invalid = |p: &SweptParam, reason: &str| SweepError::Option {
+        option: format!("--param {}", p.name),
+        reason: reason.into(),
+    };
+    for p in params {
+        match &p.axis {
+            Axis::Values(v) if v.is_empty() => {
+                return Err(invalid(p, "the parameter has no values"))
+            }
+            Axis::Uniform { .. } if design == Design::Grid => {
+                return Err(invalid(p, "a uniform range cannot be a grid axis"))
+            }
+            _ => {}
+        }
+    }
     match design {
         Design::MonteCarlo { samples: 0, .. } => Err(SweepError::Option {
             option: "--samples 0".into(),
@@ -125,7 +142,7 @@ pub fn set_count(params: &[SweptParam], design: Design) -> Result<u64, SweepErro
         Design::Grid => params.iter().try_fold(1u64, |count, p| {
             let len = match &p.axis {
                 Axis::Values(v) => v.len() as u64,
-                Axis::Uniform { .. } => unreachable!("grids are resolved to values"),
+                Axis::Uniform { .. } => 1, // refused above
             };
             count.checked_mul(len).ok_or_else(|| SweepError::Option {
                 option: format!("--param {}", p.name),
@@ -281,5 +298,15 @@ mod tests {
         )
         .unwrap_err();
         assert!(err.to_string().contains("--samples 0"), "{err}");
+        // Axes only a hand-made spec can have are refused rather than indexed.
+        let uniform = param("a=1..2", mc).unwrap();
+        let err = set_count(&[uniform], Design::Grid).unwrap_err();
+        assert!(err.to_string().contains("cannot be a grid axis"), "{err}");
+        let empty = SweptParam {
+            name: "a".into(),
+            axis: Axis::Values(vec![]),
+        };
+        let err = set_count(&[empty], mc).unwrap_err();
+        assert!(err.to_string().contains("has no values"), "{err}");
     }
 }

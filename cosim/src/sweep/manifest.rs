@@ -1,7 +1,7 @@
 //! `sweep.json`: the complete specification of a sweep ([`SweepSpec`]), its hash, and which
 //! shard of it a results directory holds ([`Manifest`]).
 
-use super::design::{Design, SweptParam};
+use super::design::{set_count, Design, SweptParam};
 use super::shard::Shard;
 use super::spec::SweepError;
 use controller::atomic::write_atomically;
@@ -41,6 +41,14 @@ pub struct SweepSpec {
     pub params: Vec<SweptParam>,
     /// Grid or Monte Carlo.
     pub design: Design,
+}
+
+impl SweepSpec {
+    /// The swept parameters' names, in `--param` order (the parameter columns of
+    /// `sweep.csv`).
+    pub fn param_names(&self) -> Vec<String> {
+        self.params.iter().map(|p| p.name.clone()).collect()
+    }
 }
 
 /// The spec's hash: 64-bit FNV-1a over its JSON text (serde field order, floats in shortest
@@ -92,7 +100,8 @@ impl Manifest {
         Ok(())
     }
 
-    /// Reads `dir/sweep.json`, checking that the recorded hash is the spec's.
+    /// Reads `dir/sweep.json`, checking that the recorded hash is the spec's and `sets` the
+    /// spec's number of parameter sets.
     pub fn read(dir: &Path) -> Result<Self, SweepError> {
         let path = Self::path(dir);
         let fail = |reason: String| SweepError::File {
@@ -109,6 +118,14 @@ impl Manifest {
                 "spec_hash {} does not match the spec (whose hash is {actual}); the file was \
                  edited",
                 manifest.spec_hash
+            )));
+        }
+        let sets = set_count(&manifest.spec.params, manifest.spec.design)
+            .map_err(|e| fail(format!("the spec is not a valid sweep: {e}")))?;
+        if sets != manifest.sets {
+            return Err(fail(format!(
+                "sets is {}, but the spec defines {sets} parameter sets; the file was edited",
+                manifest.sets
             )));
         }
         Ok(manifest)
@@ -182,6 +199,17 @@ mod tests {
         let err = Manifest::read(dir.path()).unwrap_err().to_string();
         assert!(
             err.contains("sweep.json") && err.contains("does not match"),
+            "{err}"
+        );
+        // `sets` is outside the hashed spec, so it is checked against the spec itself.
+        m.write(dir.path()).unwrap();
+        let edited = std::fs::read_to_string(&path)
+            .unwrap()
+            .replace("\"sets\": 4", "\"sets\": 5");
+        std::fs::write(&path, edited).unwrap();
+        let err = Manifest::read(dir.path()).unwrap_err().to_string();
+        assert!(
+            err.contains("sweep.json") && err.contains("sets is 5, but the spec defines 4"),
             "{err}"
         );
     }

@@ -9,7 +9,8 @@ use std::path::{Path, PathBuf};
 
 /// Reads the shard directories `dirs` and writes the whole sweep to `out` (table,
 /// manifest with shard 1/1, plot). The shards must have the same spec hash and shard count
-/// N and together be shards 1..=N, each exactly once. Returns the merged manifest and rows
+/// N and together be shards 1..=N, each exactly once, and each shard's table must agree
+/// with its spec ([`read_results`]). Returns the merged manifest and rows
 /// and the reason the plot could not be drawn, if it could not.
 pub fn merge_shards(
     dirs: &[PathBuf],

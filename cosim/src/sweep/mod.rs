@@ -48,7 +48,8 @@
 //! robin, so that in a grid neighbouring — similarly expensive — sets go to different
 //! shards). `cosim sweep-merge` ([`merge_shards`]) joins the shard directories after
 //! checking that their `sweep.json` records the same spec hash, that the shards are
-//! disjoint and complete, and that each holds exactly its sets.
+//! disjoint and complete, and that each holds exactly its sets, each row with the parameter
+//! values the spec gives its set and finite numbers ([`read_sweep_csv`]).
 //!
 //! # Results
 //!

@@ -11,16 +11,6 @@ use std::path::Path;
 /// File name of the plot in a results directory.
 pub const SWEEP_PNG: &str = "sweep.png";
 
-/// The parameter names of `manifest`'s spec, in `--param` order (the table's columns).
-fn names(manifest: &Manifest) -> Vec<String> {
-    manifest
-        .spec
-        .params
-        .iter()
-        .map(|p| p.name.clone())
-        .collect()
-}
-
 /// Creates `dir` if needed and writes the table, the manifest and the plot, each atomically
 /// (the table first, so a manifest always describes a complete table). Returns the reason
 /// the plot could not be drawn, if it could not (the data files are written regardless).
@@ -33,17 +23,18 @@ pub fn write_results(
         path: dir.to_owned(),
         reason: format!("cannot create the results directory: {e}"),
     })?;
-    write_sweep_csv(&dir.join(SWEEP_CSV), &names(manifest), rows)?;
+    write_sweep_csv(&dir.join(SWEEP_CSV), &manifest.spec.param_names(), rows)?;
     manifest.write(dir)?;
     Ok(plot_sweep(&dir.join(SWEEP_PNG), &manifest.spec, rows).err())
 }
 
-/// Reads the manifest and the table of `dir`, checking that the table holds exactly the
-/// sets of the manifest's shard, in order.
+/// Reads the manifest and the table of `dir`, checking the table against the manifest's
+/// spec ([`read_sweep_csv`]: set indices, parameter values, finite numbers) and that it holds
+/// exactly the sets of the manifest's shard, in order.
 pub fn read_results(dir: &Path) -> Result<(Manifest, Vec<SweepRow>), SweepError> {
     let manifest = Manifest::read(dir)?;
     let path = dir.join(SWEEP_CSV);
-    let rows = read_sweep_csv(&path, &names(&manifest))?;
+    let rows = read_sweep_csv(&path, &manifest)?;
     let expected: Vec<u64> = manifest.shard.indices(manifest.sets).collect();
     let found: Vec<u64> = rows.iter().map(|r| r.set).collect();
     if found != expected {

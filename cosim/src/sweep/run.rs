@@ -15,7 +15,7 @@ use controller::{grid_steps, IlcSettings, PaperTrajectory, Trajectory};
 use rayon::prelude::*;
 use std::collections::BTreeMap;
 use std::convert::Infallible;
-use std::sync::atomic::AtomicBool;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
 /// The experiment every set runs, apart from the swept parameters.
@@ -170,7 +170,8 @@ impl SweepPlan {
         }
     }
 
-    /// [`SweepPlan::run_set`], pushing each trial's error_l1 as it completes.
+    /// [`SweepPlan::run_set`], pushing each trial's error_l1 as it completes; a trial whose
+    /// error_l1 is not finite fails the set.
     fn try_run_set(
         &self,
         fmu: &Fmu,
@@ -184,12 +185,24 @@ impl SweepPlan {
         let name = format!("set{index}");
         let trajectory = self.trajectory.clone();
         let mut experiment = arm_experiment_with_law(fmu, &name, trajectory, &config, law, None)?;
-        let never = AtomicBool::new(false);
-        experiment.run(self.spec.trials, &never, |outcome| {
-            error_l1.push(outcome.metrics.error_l1);
+        // A non-finite error (a diverged plant) ends the set as a failure: the table holds
+        // finite numbers only, which is what lets `sweep-merge` refuse an edited `NaN`.
+        let stop = AtomicBool::new(false);
+        let mut non_finite = None;
+        experiment.run(self.spec.trials, &stop, |outcome| {
+            let e = outcome.metrics.error_l1;
+            if e.is_finite() {
+                error_l1.push(e);
+            } else {
+                non_finite = Some((outcome.trial, e));
+                stop.store(true, Ordering::SeqCst);
+            }
             Ok::<(), Infallible>(())
         })?;
-        Ok(())
+        match non_finite {
+            Some((trial, e)) => anyhow::bail!("trial {trial}: error_l1 is {e}"),
+            None => Ok(()),
+        }
     }
 }
 

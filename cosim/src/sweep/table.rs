@@ -2,10 +2,17 @@
 //!
 //! Columns: `set`, the swept parameters by name (in `--param` order), `error_l1_trial1`,
 //! `error_l1_trial10`, `error_l1_final`, `reduction` (= final/trial 1), `converged`
-//! (`true`/`false`) and `failure` (empty, or why the set stopped). Numbers are written in
-//! their shortest round-trip form, so the file reads back to the same bits; an empty cell is
-//! a value that does not exist (e.g. trial 10 of a 5-trial sweep).
+//! (`true`/`false`) and `failure` (empty, or why the set stopped). Numbers are finite (a
+//! trial whose error_l1 is not finite fails its set) and written in their shortest
+//! round-trip form, so the file reads back to the same bits; an empty cell is a value that
+//! does not exist (e.g. trial 10 of a 5-trial sweep, or the final error of a failed set).
+//!
+//! Reading checks a table against its manifest's spec: every set index is one of the
+//! sweep's, every parameter cell is exactly the value the spec gives that set, and every
+//! number is finite.
 
+use super::design::set_values;
+use super::manifest::{Manifest, SWEEP_JSON};
 use super::outcome::SweepRow;
 use super::spec::SweepError;
 use crate::output::number::push_exact;
@@ -71,9 +78,13 @@ pub fn write_sweep_csv(path: &Path, names: &[String], rows: &[SweepRow]) -> Resu
     Ok(())
 }
 
-/// Reads a `sweep.csv` whose parameter columns must be `names`; errors name the file, the
-/// line and the column.
-pub fn read_sweep_csv(path: &Path, names: &[String]) -> Result<Vec<SweepRow>, SweepError> {
+/// Reads a `sweep.csv` of the sweep `manifest` describes: the parameter columns must be
+/// its spec's parameters, each set index one of its `sets`, each parameter cell the value
+/// the spec gives that set, and each number finite. Errors name the file, the line and the
+/// column.
+pub fn read_sweep_csv(path: &Path, manifest: &Manifest) -> Result<Vec<SweepRow>, SweepError> {
+    let spec = &manifest.spec;
+    let names = spec.param_names();
     let fail = |line: u64, reason: String| SweepError::File {
         path: path.to_owned(),
         reason: format!("line {line}: {reason}"),
@@ -85,7 +96,7 @@ pub fn read_sweep_csv(path: &Path, names: &[String]) -> Result<Vec<SweepRow>, Sw
     let mut reader = csv::ReaderBuilder::new()
         .has_headers(true)
         .from_reader(text.as_bytes());
-    let expected = header(names);
+    let expected = header(&names);
     let found: Vec<String> = reader
         .headers()
         .map_err(|e| fail(1, e.to_string()))?
@@ -113,16 +124,49 @@ pub fn read_sweep_csv(path: &Path, names: &[String]) -> Result<Vec<SweepRow>, Sw
             if text.is_empty() {
                 return Ok(None);
             }
-            text.parse()
-                .map(Some)
-                .map_err(|_| fail(line, format!("{} `{text}` is not a number", expected[i])))
+            match text.parse::<f64>() {
+                Ok(v) if v.is_finite() => Ok(Some(v)),
+                Ok(_) => Err(fail(
+                    line,
+                    format!(
+                        "{} `{text}` is not a finite number (a sweep writes only finite \
+                         numbers, and an empty cell for a value that does not exist)",
+                        expected[i]
+                    ),
+                )),
+                Err(_) => Err(fail(
+                    line,
+                    format!("{} `{text}` is not a number", expected[i]),
+                )),
+            }
         };
         let required =
             |i: usize| number(i)?.ok_or_else(|| fail(line, format!("{} is empty", expected[i])));
-        let set = record[0]
+        let set: u64 = record[0]
             .parse()
             .map_err(|_| fail(line, format!("set `{}` is not a set index", &record[0])))?;
+        if set >= manifest.sets {
+            return Err(fail(
+                line,
+                format!(
+                    "set {set} is not one of the sweep's {} sets (see {SWEEP_JSON})",
+                    manifest.sets
+                ),
+            ));
+        }
         let values = (1..=p).map(required).collect::<Result<Vec<_>, _>>()?;
+        let spec_values = set_values(&spec.params, spec.design, set);
+        if let Some(j) = (0..p).find(|&j| values[j] != spec_values[j]) {
+            return Err(fail(
+                line,
+                format!(
+                    "{} `{}` is not the value of set {set} in {SWEEP_JSON}, {}",
+                    names[j],
+                    &record[1 + j],
+                    cell(Some(spec_values[j]))
+                ),
+            ));
+        }
         let converged = match &record[p + 5] {
             "true" => true,
             "false" => false,
@@ -150,6 +194,34 @@ pub fn read_sweep_csv(path: &Path, names: &[String]) -> Result<Vec<SweepRow>, Sw
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::sweep::design::{Axis, Design, SweptParam};
+    use crate::sweep::manifest::SweepSpec;
+    use crate::sweep::shard::Shard;
+
+    /// A 2 × 2 grid whose sets 0 and 3 are the rows of [`rows`].
+    fn manifest() -> Manifest {
+        let param = |name: &str, values: Vec<f64>| SweptParam {
+            name: name.into(),
+            axis: Axis::Values(values),
+        };
+        let spec = SweepSpec {
+            model: "TwoLinkArm".into(),
+            guid: "{1}".into(),
+            friction: "stribeck".into(),
+            law: "pd".into(),
+            law_params: Default::default(),
+            trajectory: "paper".into(),
+            trials: 3,
+            step: 1e-3,
+            converged_ratio: 0.002,
+            params: vec![
+                param("m1", vec![0.1 + 0.2, -2.0]),
+                param("ilc.kp1", vec![1e-7, 5.0]),
+            ],
+            design: Design::Grid,
+        };
+        Manifest::new(spec, 4, Shard::ALL)
+    }
 
     fn rows() -> Vec<SweepRow> {
         vec![
@@ -180,28 +252,57 @@ mod tests {
     fn round_trips_bitwise_with_quoted_failures() {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join(SWEEP_CSV);
-        let names = vec!["m1".to_owned(), "ilc.kp1".to_owned()];
-        write_sweep_csv(&path, &names, &rows()).unwrap();
+        let manifest = manifest();
+        write_sweep_csv(&path, &manifest.spec.param_names(), &rows()).unwrap();
         let text = std::fs::read_to_string(&path).unwrap();
         assert!(text.starts_with(
             "set,m1,ilc.kp1,error_l1_trial1,error_l1_trial10,error_l1_final,reduction,converged,failure\n0,0.30000000000000004,1e-7,"
         ), "{text}");
-        assert_eq!(read_sweep_csv(&path, &names).unwrap(), rows());
+        assert_eq!(read_sweep_csv(&path, &manifest).unwrap(), rows());
     }
 
     #[test]
     fn malformed_tables_name_file_line_and_column() {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join(SWEEP_CSV);
-        let names = vec!["m1".to_owned()];
-        let head =
-            "set,m1,error_l1_trial1,error_l1_trial10,error_l1_final,reduction,converged,failure\n";
+        let head = "set,m1,ilc.kp1,error_l1_trial1,error_l1_trial10,error_l1_final,reduction,\
+                    converged,failure\n";
+        let good = "0,0.30000000000000004,1e-7,0.25,,0.125,0.5,false,\n";
         for (body, want) in [
             ("set,m2\n", "line 1: header `set,m2`"),
-            ("0,x,1,,1,1,true,\n", "line 2: m1 `x` is not a number"),
-            ("0,,1,,1,1,true,\n", "line 2: m1 is empty"),
-            ("0,1,1,,1,1,yes,\n", "converged `yes`"),
-            ("a,1,1,,1,1,true,\n", "set `a`"),
+            ("0,x,1e-7,1,,1,1,true,\n", "line 2: m1 `x` is not a number"),
+            ("0,,1e-7,1,,1,1,true,\n", "line 2: m1 is empty"),
+            (
+                "0,0.30000000000000004,1e-7,1,,1,1,yes,\n",
+                "converged `yes`",
+            ),
+            ("a,0.3,1e-7,1,,1,1,true,\n", "set `a`"),
+            // Edited metric cells: the sweep writes only finite numbers.
+            (
+                "3,-2,5,0.25,,NaN,0.5,false,\n",
+                "line 2: error_l1_final `NaN` is not a finite number",
+            ),
+            (
+                "3,-2,5,inf,,,,false,x\n",
+                "line 2: error_l1_trial1 `inf` is not a finite number",
+            ),
+            // Edited parameter cells: each must be the spec's value of its set.
+            (
+                "3,99,5,0.25,,0.125,0.5,false,\n",
+                "line 2: m1 `99` is not the value of set 3 in sweep.json, -2.0",
+            ),
+            (
+                "0,0.3,1e-7,0.25,,0.125,0.5,false,\n",
+                "m1 `0.3` is not the value of set 0 in sweep.json, 0.30000000000000004",
+            ),
+            (
+                "3,-2,5.5,0.25,,0.125,0.5,false,\n",
+                "line 2: ilc.kp1 `5.5` is not the value of set 3 in sweep.json, 5.0",
+            ),
+            (
+                "4,-2,5,0.25,,0.125,0.5,false,\n",
+                "line 2: set 4 is not one of the sweep's 4 sets",
+            ),
         ] {
             let text = if body.starts_with("set") {
                 body.to_owned()
@@ -209,8 +310,22 @@ mod tests {
                 format!("{head}{body}")
             };
             std::fs::write(&path, text).unwrap();
-            let err = read_sweep_csv(&path, &names).unwrap_err().to_string();
+            let err = read_sweep_csv(&path, &manifest()).unwrap_err().to_string();
             assert!(err.contains(want) && err.contains("sweep.csv"), "{err}");
+            // The line is counted from the header, whatever comes before the bad row.
+            if !body.starts_with("set") {
+                std::fs::write(&path, format!("{head}{good}{body}")).unwrap();
+                let err = read_sweep_csv(&path, &manifest()).unwrap_err().to_string();
+                let want = want.replace("line 2", "line 3");
+                assert!(err.contains(&want), "{err}");
+            }
         }
+        // A failed set (empty metrics, a reason) is a legitimate row.
+        std::fs::write(
+            &path,
+            format!("{head}{good}3,-2,5,,,,,false,do_step failed\n"),
+        )
+        .unwrap();
+        assert_eq!(read_sweep_csv(&path, &manifest()).unwrap().len(), 2);
     }
 }
