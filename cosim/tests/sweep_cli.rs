@@ -3,11 +3,13 @@
 //! workers), each shard holds exactly its round-robin slice, shards of different sweeps or
 //! incomplete sets of shards are refused, shards whose table contradicts their spec are
 //! refused by file, line and column, and bad specifications exit non-zero with a message
-//! naming the problem. The runs need TwoLinkArm.fmu (`ILCOSIM_FMU` or
+//! naming the problem. A `--jobs` far above the number of sets runs one worker per set.
+//! The runs need TwoLinkArm.fmu (`ILCOSIM_FMU` or
 //! `target/fmu/TwoLinkArm.fmu`) and are skipped with a printed reason without it.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
 
 fn fmu(test: &str) -> Option<PathBuf> {
     let path = std::env::var_os("ILCOSIM_FMU")
@@ -312,4 +314,47 @@ fn merge_refuses_rows_that_contradict_the_spec() {
         std::fs::write(s2_path.join("sweep.csv"), original).unwrap();
     }
     ok(&["sweep-merge", &s1, &s2, "--out", &merged]);
+}
+
+/// Runs `cosim args`, killing it and failing the test if it takes longer than `limit`;
+/// returns its output.
+fn within(limit: Duration, args: &[&str]) -> Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_cosim"))
+        .args(args)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let started = Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if started.elapsed() > limit {
+            child.kill().unwrap();
+            child.wait().unwrap();
+            panic!("cosim {} ran longer than {limit:?}", args.join(" "));
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    child.wait_with_output().unwrap()
+}
+
+#[test]
+fn a_huge_jobs_runs_one_worker_per_set_with_the_same_results() {
+    let Some(fmu) = fmu("a_huge_jobs_runs_one_worker_per_set_with_the_same_results") else {
+        return;
+    };
+    let fmu = fmu.to_str().unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = |name: &str| tmp.path().join(name).to_str().unwrap().to_owned();
+    let (one, huge) = (dir("one"), dir("huge"));
+    let sweep = ["sweep", "--fmu", fmu, "--trials", "2", "--param", "m1=5,6"];
+    let huge_args = [&sweep[..], &["--jobs", "100000", "--out", &huge]].concat();
+    let out = within(Duration::from_secs(60), &huge_args);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(stderr.contains("on 2 workers"), "{stderr}");
+    ok(&[&sweep[..], &["--jobs", "1", "--out", &one]].concat());
+    for file in ["sweep.csv", "sweep.json"] {
+        let (a, b) = (Path::new(&one).join(file), Path::new(&huge).join(file));
+        assert_eq!(read(&a), read(&b), "{file} differs");
+    }
 }

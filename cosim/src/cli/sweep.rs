@@ -8,8 +8,8 @@ use clap::Args;
 use cosim::importer::Fmu;
 use cosim::master::{Friction, Laws};
 use cosim::sweep::{
-    merge_shards, run_sweep, write_results, Design, Manifest, ParamSpec, Shard, SweepPlan,
-    SweepRow, SweepRun, SweepSummary,
+    merge_shards, run_sweep, worker_count, write_results, Design, Manifest, ParamSpec, Shard,
+    SweepPlan, SweepRow, SweepRun, SweepSummary,
 };
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
@@ -59,7 +59,8 @@ pub struct SweepArgs {
     #[arg(long = "converged-ratio", value_name = "R", default_value = "0.002",
           value_parser = positive)]
     converged_ratio: f64,
-    /// Worker threads (default: all cores).
+    /// Worker threads (default: all cores), at most one per set to run: a larger J starts
+    /// only as many workers as there are sets.
     #[arg(long, value_name = "J", value_parser = at_least_one)]
     jobs: Option<u64>,
     /// Run only the K-th of N slices of the sets (those with index mod N = K − 1).
@@ -126,6 +127,7 @@ pub fn run(args: &SweepArgs, laws: &Laws) -> anyhow::Result<()> {
         None => std::thread::available_parallelism().map_or(1, usize::from),
     };
     let count = shard.indices(plan.sets()).count() as u64;
+    let jobs = worker_count(jobs, count);
     eprintln!(
         "sweep: {count} of {} sets (shard {shard}), {} trials each, {jobs} workers",
         plan.sets(),

@@ -38,7 +38,9 @@
 //!
 //! [`run_sweep`] opens nothing itself: one [`Fmu`](crate::importer::Fmu) is shared by all
 //! workers and every set gets its own fresh instance (`set<i>`) for all its trials, which is
-//! dropped when the set is done, so at most `jobs` instances live at once. Sets are
+//! dropped when the set is done, so at most `jobs` instances live at once. The workers are
+//! `jobs` threads, but never more than the sets to run ([`worker_count`]): `--jobs 64` on a
+//! 2-set sweep starts 2. Sets are
 //! independent computations, so the results do not depend on `jobs` or on the order in
 //! which workers pick sets; rows are ordered by set index.
 //!
@@ -80,7 +82,7 @@ pub use outcome::{converged, tail_length, SetOutcome, SweepRow};
 pub use plot::plot_sweep;
 pub use prng::SplitMix64;
 pub use results::{read_results, write_results, SWEEP_PNG};
-pub use run::{run_sweep, SweepPlan, SweepRun};
+pub use run::{run_sweep, worker_count, SweepPlan, SweepRun};
 pub use shard::Shard;
 pub use spec::{ParamSpec, ParamValues, SweepError};
 pub use summary::SweepSummary;

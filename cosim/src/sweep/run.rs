@@ -232,10 +232,18 @@ fn build_law(
     .map_err(|e| e.to_string())
 }
 
-/// Runs the sets of `shard` of `plan` on `jobs` worker threads (each set on its own
-/// instance of `fmu`, its law built from `laws`), calling `done` after each set (from the
-/// worker that ran it). Returns the outcomes ordered by set index; they do not depend on
-/// `jobs`.
+/// The number of worker threads a sweep of `sets` sets asked to run on `jobs` uses: `jobs`,
+/// but no more than there are sets (a worker without a set would only cost a thread), and at
+/// least 1.
+pub fn worker_count(jobs: usize, sets: u64) -> usize {
+    let sets = usize::try_from(sets).unwrap_or(usize::MAX);
+    jobs.min(sets).max(1)
+}
+
+/// Runs the sets of `shard` of `plan` on `jobs` worker threads, capped at the shard's number
+/// of sets ([`worker_count`]), each set on its own instance of `fmu`, its law built from
+/// `laws`; calls `done` after each set (from the worker that ran it). Returns the outcomes
+/// ordered by set index; they do not depend on `jobs`.
 pub fn run_sweep(
     fmu: &Fmu,
     plan: &SweepPlan,
@@ -250,15 +258,15 @@ pub fn run_sweep(
             reason: "at least 1 worker is needed".into(),
         });
     }
+    let indices: Vec<u64> = shard.indices(plan.sets()).collect();
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs)
+        .num_threads(worker_count(jobs, indices.len() as u64))
         .thread_name(|i| format!("sweep-{i}"))
         .build()
         .map_err(|e| SweepError::Option {
             option: format!("--jobs {jobs}"),
             reason: e.to_string(),
         })?;
-    let indices: Vec<u64> = shard.indices(plan.sets()).collect();
     Ok(pool.install(|| {
         indices
             .par_iter()
@@ -270,4 +278,18 @@ pub fn run_sweep(
             })
             .collect()
     }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::worker_count;
+
+    #[test]
+    fn workers_are_capped_at_the_sets_and_at_least_one() {
+        assert_eq!(worker_count(100_000, 2), 2);
+        assert_eq!(worker_count(3, 10), 3);
+        assert_eq!(worker_count(4, 4), 4);
+        assert_eq!(worker_count(8, 0), 1);
+        assert_eq!(worker_count(usize::MAX, u64::MAX), usize::MAX);
+    }
 }
