@@ -2,8 +2,8 @@
 //! order give byte for byte the files of one unsharded run (on a different number of
 //! workers), each shard holds exactly its round-robin slice, shards of different sweeps or
 //! incomplete sets of shards are refused, shards whose table contradicts their spec are
-//! refused by file, line and column, and bad specifications exit non-zero with a message
-//! naming the problem. A `--jobs` far above the number of sets runs one worker per set.
+//! refused by file, line and column, and bad specifications (a bad `--out` among them,
+//! before any set runs) exit non-zero with a message naming the problem. A `--jobs` far above the number of sets runs one worker per set.
 //! The runs need TwoLinkArm.fmu (`ILCOSIM_FMU` or
 //! `target/fmu/TwoLinkArm.fmu`) and are skipped with a printed reason without it.
 
@@ -357,4 +357,28 @@ fn a_huge_jobs_runs_one_worker_per_set_with_the_same_results() {
         let (a, b) = (Path::new(&one).join(file), Path::new(&huge).join(file));
         assert_eq!(read(&a), read(&b), "{file} differs");
     }
+}
+
+#[test]
+fn a_bad_out_fails_before_any_set_runs() {
+    let Some(fmu) = fmu("a_bad_out_fails_before_any_set_runs") else {
+        return;
+    };
+    let fmu = fmu.to_str().unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    let file = tmp.path().join("afile");
+    std::fs::write(&file, "x\n").unwrap();
+    let under = file.join("sub");
+    for (out, want) in [
+        (&file, "exists and is not a directory"),
+        (&under, "cannot create the results directory"),
+    ] {
+        let out_arg = out.to_str().unwrap();
+        let err = fails(&[
+            "sweep", "--fmu", fmu, "--trials", "2", "--param", "m1=5,6", "--out", out_arg,
+        ]);
+        assert!(err.contains(out_arg) && err.contains(want), "{err}");
+        assert!(!err.contains("sweep: ran"), "the sets ran first: {err}");
+    }
+    assert_eq!(read(&file), "x\n");
 }

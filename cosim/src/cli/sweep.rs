@@ -8,8 +8,8 @@ use clap::Args;
 use cosim::importer::Fmu;
 use cosim::master::{Friction, Laws};
 use cosim::sweep::{
-    merge_shards, run_sweep, worker_count, write_results, Design, Manifest, ParamSpec, Shard,
-    SweepPlan, SweepRow, SweepRun, SweepSummary,
+    merge_shards, prepare_results_dir, run_sweep, worker_count, write_results, Design, Manifest,
+    ParamSpec, Shard, SweepPlan, SweepRow, SweepRun, SweepSummary,
 };
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
@@ -67,7 +67,9 @@ pub struct SweepArgs {
     #[arg(long, value_name = "K/N",
           value_parser = |s: &str| s.parse::<Shard>().map_err(|e| e.to_string()))]
     shard: Option<Shard>,
-    /// Results directory (sweep.csv, sweep.json, sweep.png).
+    /// Results directory (sweep.csv, sweep.json, sweep.png), created and checked before any
+    /// set runs; files of an earlier sweep in it are replaced only when the new ones are
+    /// written.
     #[arg(long, value_name = "DIR", default_value = "results/sweep")]
     out: PathBuf,
 }
@@ -121,6 +123,7 @@ pub fn run(args: &SweepArgs, laws: &Laws) -> anyhow::Result<()> {
         converged_ratio: args.converged_ratio,
     };
     let plan = SweepPlan::new(&fmu, &run, &args.params, design, laws)?;
+    prepare_results_dir(&args.out)?;
     let shard = args.shard.unwrap_or(Shard::ALL);
     let jobs = match args.jobs {
         Some(j) => usize::try_from(j).context("--jobs is too large")?,

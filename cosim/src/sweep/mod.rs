@@ -56,7 +56,9 @@
 //! # Results
 //!
 //! `DIR/sweep.csv` ([`SweepRow`]), `DIR/sweep.json` ([`Manifest`]: the spec, its hash, the
-//! shard) and `DIR/sweep.png` ([`plot_sweep`]). A set is *converged* when
+//! shard) and `DIR/sweep.png` ([`plot_sweep`]), each written atomically. `DIR` is created
+//! and checked ([`prepare_results_dir`]) before any set runs; an earlier sweep's files in it
+//! stay until the new ones replace them. A set is *converged* when
 //! error_l1(final)/error_l1(1) ≤ the threshold (default 1/500) and error_l1 does not increase
 //! from one trial to the next over the tail, the last ⌈trials/10⌉ trials (at least 2); see
 //! [`converged`].
@@ -81,7 +83,7 @@ pub use merge::merge_shards;
 pub use outcome::{converged, tail_length, SetOutcome, SweepRow};
 pub use plot::plot_sweep;
 pub use prng::SplitMix64;
-pub use results::{read_results, write_results, SWEEP_PNG};
+pub use results::{prepare_results_dir, read_results, write_results, SWEEP_PNG};
 pub use run::{run_sweep, worker_count, SweepPlan, SweepRun};
 pub use shard::Shard;
 pub use spec::{ParamSpec, ParamValues, SweepError};

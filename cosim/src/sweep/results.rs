@@ -11,18 +11,44 @@ use std::path::Path;
 /// File name of the plot in a results directory.
 pub const SWEEP_PNG: &str = "sweep.png";
 
-/// Creates `dir` if needed and writes the table, the manifest and the plot, each atomically
-/// (the table first, so a manifest always describes a complete table). Returns the reason
-/// the plot could not be drawn, if it could not (the data files are written regardless).
+/// Makes `dir` ready to receive results: creates it (and its parents) if needed and checks
+/// that a file can be created in it, with a probe file that is removed again. Nothing in
+/// `dir` is touched, so the results of an earlier sweep there stay until the new ones
+/// replace them. `cosim sweep` calls this before it runs any set, so that a bad `--out` is
+/// reported at once rather than after the whole sweep.
+pub fn prepare_results_dir(dir: &Path) -> Result<(), SweepError> {
+    let fail = |reason: String| SweepError::File {
+        path: dir.to_owned(),
+        reason,
+    };
+    if dir.exists() && !dir.is_dir() {
+        return Err(fail(
+            "cannot be the results directory: it exists and is not a directory".into(),
+        ));
+    }
+    std::fs::create_dir_all(dir)
+        .map_err(|e| fail(format!("cannot create the results directory: {e}")))?;
+    let probe = dir.join(format!(".sweep-probe-{}", std::process::id()));
+    std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(&probe)
+        .map_err(|e| fail(format!("cannot write in the results directory: {e}")))?;
+    // The probe is empty and ours; failing to remove it leaves a harmless hidden file.
+    let _ = std::fs::remove_file(&probe);
+    Ok(())
+}
+
+/// Prepares `dir` ([`prepare_results_dir`]) and writes the table, the manifest and the plot,
+/// each atomically (the table first, so a manifest always describes a complete table).
+/// Returns the reason the plot could not be drawn, if it could not (the data files are
+/// written regardless).
 pub fn write_results(
     dir: &Path,
     manifest: &Manifest,
     rows: &[SweepRow],
 ) -> Result<Option<String>, SweepError> {
-    std::fs::create_dir_all(dir).map_err(|e| SweepError::File {
-        path: dir.to_owned(),
-        reason: format!("cannot create the results directory: {e}"),
-    })?;
+    prepare_results_dir(dir)?;
     write_sweep_csv(&dir.join(SWEEP_CSV), &manifest.spec.param_names(), rows)?;
     manifest.write(dir)?;
     Ok(plot_sweep(&dir.join(SWEEP_PNG), &manifest.spec, rows).err())
@@ -63,4 +89,36 @@ pub fn read_results(dir: &Path) -> Result<(Manifest, Vec<SweepRow>), SweepError>
         });
     }
     Ok((manifest, rows))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn preparing_keeps_earlier_results_and_refuses_a_file() {
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path().join("a/b");
+        prepare_results_dir(&dir).unwrap();
+        assert!(dir.is_dir());
+        std::fs::write(dir.join(SWEEP_CSV), "earlier\n").unwrap();
+        prepare_results_dir(&dir).unwrap();
+        let left: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(left, [SWEEP_CSV], "the probe is removed, the table kept");
+        assert_eq!(
+            std::fs::read_to_string(dir.join(SWEEP_CSV)).unwrap(),
+            "earlier\n"
+        );
+        let file = dir.join(SWEEP_CSV);
+        let err = prepare_results_dir(&file).unwrap_err().to_string();
+        assert!(err.contains("exists and is not a directory"), "{err}");
+        let err = prepare_results_dir(&file.join("c"))
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("cannot create the results directory"), "{err}");
+        assert_eq!(std::fs::read_to_string(&file).unwrap(), "earlier\n");
+    }
 }
