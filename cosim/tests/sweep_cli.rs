@@ -3,9 +3,11 @@
 //! workers), each shard holds exactly its round-robin slice, shards of different sweeps or
 //! incomplete sets of shards are refused, shards whose table contradicts their spec are
 //! refused by file, line and column, and bad specifications (a bad `--out` among them,
-//! before any set runs) exit non-zero with a message naming the problem. A `--jobs` far above the number of sets runs one worker per set.
-//! The runs need TwoLinkArm.fmu (`ILCOSIM_FMU` or
-//! `target/fmu/TwoLinkArm.fmu`) and are skipped with a printed reason without it.
+//! before any set runs) exit non-zero with a message naming the problem. A value list under
+//! `--samples` draws its values as documented, the same for any `--jobs`, and a `--jobs`
+//! far above the number of sets runs one worker per set. The runs need TwoLinkArm.fmu
+//! (`ILCOSIM_FMU` or `target/fmu/TwoLinkArm.fmu`) and are skipped with a printed reason
+//! without it.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
@@ -381,4 +383,57 @@ fn a_bad_out_fails_before_any_set_runs() {
         assert!(!err.contains("sweep: ran"), "the sets ran first: {err}");
     }
     assert_eq!(read(&file), "x\n");
+}
+
+#[test]
+fn a_list_under_samples_draws_its_values_with_the_seeded_generator() {
+    let Some(fmu) = fmu("a_list_under_samples_draws_its_values_with_the_seeded_generator") else {
+        return;
+    };
+    let fmu = fmu.to_str().unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    let samples = 12u64;
+    // 12 sets, 1 trial each, of a value list and a range; returns the directory.
+    let run = |name: &str, seed: &str, jobs: &str| {
+        let out = tmp.path().join(name);
+        let list = [
+            "--param",
+            "m1=4.5,5.5",
+            "--param",
+            "m2=1..2",
+            "--samples",
+            "12",
+        ];
+        let rest = [
+            "--seed",
+            seed,
+            "--jobs",
+            jobs,
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        ok(&[&["sweep", "--fmu", fmu, "--trials", "1"][..], &list, &rest].concat());
+        out
+    };
+    let one = run("one", "1", "1");
+    let three = run("three", "1", "3");
+    assert_eq!(read(&one.join("sweep.csv")), read(&three.join("sweep.csv")));
+    // Set i draws m1 from output 2i of SplitMix64 seeded with 1 (m2 from output 2i + 1):
+    // the value at ⌊u·2⌋ of the list.
+    let rng = cosim::sweep::SplitMix64::new(1);
+    let expected: Vec<String> = (0..samples)
+        .map(|i| ["4.5", "5.5"][(rng.nth_unit(2 * i) * 2.0) as usize].to_owned())
+        .collect();
+    let m1 = column(&one, "m1");
+    assert_eq!(m1, expected);
+    assert!(
+        m1.contains(&"4.5".into()) && m1.contains(&"5.5".into()),
+        "{m1:?}"
+    );
+    let m2 = column(&one, "m2");
+    assert!(m2
+        .iter()
+        .all(|v| (1.0..2.0).contains(&v.parse::<f64>().unwrap())));
+    // Another seed draws other sets.
+    assert_ne!(column(&run("other", "2", "2"), "m2"), m2);
 }

@@ -34,7 +34,10 @@ pub struct SweepArgs {
     #[arg(long = "param", value_name = "NAME=VALUES",
           value_parser = |s: &str| s.parse::<ParamSpec>().map_err(|e| e.to_string()))]
     params: Vec<ParamSpec>,
-    /// Monte Carlo: this many sets drawn uniformly from the ranges (default: a grid).
+    /// Monte Carlo: this many sets (default: a grid), each drawing every `LO..HI` or `±P%`
+    /// parameter uniformly from its range and every `V1,V2,...` list one of its values with
+    /// equal probability, from SplitMix64 seeded with --seed: the same sets for any --jobs
+    /// and --shard.
     #[arg(long, value_name = "N", value_parser = at_least_one)]
     samples: Option<u64>,
     /// Seed of the Monte Carlo generator (SplitMix64).

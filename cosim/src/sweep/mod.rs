@@ -16,7 +16,9 @@
 //! # Values
 //!
 //! - `NAME=V` — a constant;
-//! - `NAME=V1,V2,...` — a list of values;
+//! - `NAME=V1,V2,...` — a list of values: an axis of a grid, or with `--samples` each set
+//!   draws one of the values, each with probability 1/len (so a set may repeat a value, and
+//!   a few samples may all draw the same one);
 //! - `NAME=LO..HI:N` — N ≥ 2 equally spaced values from LO to HI (both included), grid only;
 //! - `NAME=LO..HI` — uniform in [LO, HI), Monte Carlo only;
 //! - `NAME=±P%` (or `+-P%`), optionally `:N` — the range base·(1 − P/100)..base·(1 + P/100)
