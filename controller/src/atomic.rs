@@ -8,6 +8,25 @@ use std::fs::{self, File, OpenOptions};
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Mutex, MutexGuard};
+
+/// The temporary files of the writes in progress in this process.
+static IN_PROGRESS: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+fn in_progress() -> MutexGuard<'static, Vec<PathBuf>> {
+    // A panic while the list was locked leaves it usable: it holds only paths.
+    IN_PROGRESS
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner)
+}
+
+/// Removes the temporary files of the writes in progress in this process (best effort), for
+/// a signal handler that exits the process next: their targets keep what they held.
+pub fn remove_writes_in_progress() {
+    for tmp in in_progress().drain(..) {
+        let _ = fs::remove_file(tmp);
+    }
+}
 
 /// Writes `path` atomically with the bytes `write` produces.
 ///
@@ -81,6 +100,7 @@ fn replace(path: &Path, write: impl FnOnce(&mut dyn Write) -> io::Result<()>) ->
         std::process::id(),
         COUNTER.fetch_add(1, Ordering::Relaxed)
     ));
+    in_progress().push(tmp.clone());
     let result = (|| {
         let file = OpenOptions::new().write(true).create_new(true).open(&tmp)?;
         let mut out = BufWriter::new(file);
@@ -90,11 +110,12 @@ fn replace(path: &Path, write: impl FnOnce(&mut dyn Write) -> io::Result<()>) ->
         drop(file);
         fs::rename(&tmp, path)
     })();
-    if let Err(source) = result {
+    if result.is_err() {
         // The temporary file may not exist (open failed); nothing else to clean up.
         let _ = fs::remove_file(&tmp);
-        return Err(source);
     }
+    in_progress().retain(|p| p != &tmp);
+    result?;
     if let Ok(d) = File::open(&dir) {
         // Durability of the rename; not all filesystems support fsync on directories.
         let _ = d.sync_all();

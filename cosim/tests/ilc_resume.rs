@@ -2,8 +2,8 @@
 //! SIGINT — and resumed with `--memory` ends with exactly the files of an uninterrupted run:
 //! the same summary (error_l1 bit for bit, since numbers are written in their exact
 //! shortest form), the same memory and the same trial files. A second signal quits at once
-//! and still removes the unpacked FMU. Needs the plant FMU (`ILCOSIM_FMU`); skipped with a
-//! printed reason without it.
+//! and still removes the unpacked FMU, as the first does for the other commands. Needs the
+//! plant FMU (`ILCOSIM_FMU`); skipped with a printed reason without it.
 
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
@@ -192,4 +192,82 @@ fn a_second_signal_quits_at_once_and_leaves_no_unpacked_fmu() {
         quit_at_once, 1,
         "the second signal never came during a trial"
     );
+}
+
+#[test]
+fn a_signal_ends_simulate_and_sweep_at_once_leaving_no_unpacked_fmu_nor_new_output() {
+    let Some(fmu) = fmu() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    // Earlier results that the interrupted runs would replace.
+    let results = dir.path().join("results");
+    std::fs::create_dir(&results).unwrap();
+    let earlier = [
+        ("out.csv", "an earlier simulation\n"),
+        ("sweep.csv", "an earlier sweep\n"),
+    ];
+    for (name, text) in earlier {
+        std::fs::write(results.join(name), text).unwrap();
+    }
+    // Runs of several seconds (5e6 communication steps; 2 sets of 40 trials of 1e5 steps).
+    let out = results.join("out.csv");
+    let runs: [(&[&str], &Path, &str); 2] = [
+        (&["simulate", "--step", "1e-6", "--stop", "5"], &out, "-INT"),
+        (
+            &[
+                "sweep", "--trials", "40", "--step", "1e-5", "--param", "m1=5,6", "--fmu",
+            ],
+            &results,
+            "-TERM",
+        ),
+    ];
+    for (args, target, kill) in runs {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_cosim"))
+            .env("TMPDIR", dir.path())
+            .args(args)
+            .arg(&fmu)
+            .arg("--out")
+            .arg(target)
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        let started = Instant::now();
+        while unpacked_fmus(dir.path()).is_empty() {
+            assert!(
+                child.try_wait().unwrap().is_none(),
+                "cosim {} ended early",
+                args[0]
+            );
+            assert!(
+                started.elapsed() < Duration::from_secs(60),
+                "no FMU unpacked"
+            );
+            std::thread::sleep(Duration::from_millis(2));
+        }
+        std::thread::sleep(Duration::from_millis(100));
+        signal(&child, kill);
+        let output = child.wait_with_output().unwrap();
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(
+            output.status.code(),
+            Some(130),
+            "cosim {}: {stderr}",
+            args[0]
+        );
+        assert_eq!(
+            unpacked_fmus(dir.path()),
+            Vec::<String>::new(),
+            "cosim {}",
+            args[0]
+        );
+        let mut left: Vec<_> = std::fs::read_dir(&results)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        left.sort();
+        assert_eq!(left, ["out.csv", "sweep.csv"], "cosim {}", args[0]);
+        for (name, text) in earlier {
+            assert_eq!(std::fs::read_to_string(results.join(name)).unwrap(), text);
+        }
+    }
 }

@@ -24,7 +24,6 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::collections::BTreeMap;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Arc;
 
 /// Arguments of `cosim ilc`.
@@ -90,28 +89,6 @@ pub struct IlcArgs {
         default_value = "target/fmu/IlcController.fmu"
     )]
     controller_template: PathBuf,
-}
-
-/// Installs the SIGINT/SIGTERM handler: the first signal sets the returned flag, the second
-/// exits with status 130 at once, after removing `unpacked` (the unpacked FMU, which an exit
-/// does not drop). Removing it under a running FMU is safe on Unix: the FMU's library stays
-/// mapped until the exit.
-fn stop_flag(unpacked: &Path) -> anyhow::Result<Arc<AtomicBool>> {
-    let stop = Arc::new(AtomicBool::new(false));
-    let signals = AtomicUsize::new(0);
-    let flag = Arc::clone(&stop);
-    let unpacked = unpacked.to_owned();
-    ctrlc::set_handler(move || {
-        if signals.fetch_add(1, Ordering::SeqCst) > 0 {
-            // Best effort: an error leaves the directory as SIGKILL would.
-            let _ = std::fs::remove_dir_all(&unpacked);
-            std::process::exit(130);
-        }
-        flag.store(true, Ordering::SeqCst);
-        eprintln!("\nstopping after the current trial (signal again to quit at once)");
-    })
-    .context("cannot install the SIGINT/SIGTERM handler")?;
-    Ok(stop)
 }
 
 /// A progress bar on stderr when it is a terminal, hidden otherwise.
@@ -197,7 +174,7 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
     if let Some(m) = resumed {
         eprintln!("resuming after trial {m}");
     }
-    let stop = stop_flag(fmu.unpacked_dir())?;
+    let stop = super::signals::stop_flag();
     let bar = progress(args.trials, done.min(args.trials));
     let last = args.trials;
     let summary = experiment.run(last, &stop, |outcome: &TrialOutcome<'_>| {

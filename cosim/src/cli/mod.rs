@@ -10,6 +10,7 @@
 mod ilc;
 mod inspect;
 mod run;
+mod signals;
 mod simulate;
 mod sweep;
 mod values;
@@ -72,6 +73,10 @@ pub fn main(laws: &Laws) -> ExitCode {
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn"))
         .format_timestamp(None)
         .init();
+    if let Err(e) = signals::install() {
+        eprintln!("error: {e:#}");
+        return ExitCode::FAILURE;
+    }
     match run(Cli::parse(), laws) {
         Ok(Outcome::Done) => ExitCode::SUCCESS,
         Ok(Outcome::Interrupted) => ExitCode::from(130),

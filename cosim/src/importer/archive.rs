@@ -10,7 +10,7 @@ use std::fs::{self, File, OpenOptions};
 use std::io::{self, Read, Write};
 use std::path::{Path, PathBuf};
 
-use tempfile::TempDir;
+use super::unpacked::UnpackedDir;
 use zip::ZipArchive;
 
 use super::error::{ImportError, Result};
@@ -50,8 +50,8 @@ impl Default for ArchiveLimits {
 const CHUNK: usize = 64 << 10;
 
 /// Unpacks the archive at `path` into a new temporary directory, which is removed when the
-/// returned [`TempDir`] is dropped (also when unpacking fails half-way).
-pub(crate) fn unpack(path: &Path, limits: &ArchiveLimits) -> Result<TempDir> {
+/// returned [`UnpackedDir`] is dropped (also when unpacking fails half-way).
+pub(crate) fn unpack(path: &Path, limits: &ArchiveLimits) -> Result<UnpackedDir> {
     let io_error = |source| ImportError::Io {
         path: path.to_owned(),
         source,
@@ -76,6 +76,7 @@ pub(crate) fn unpack(path: &Path, limits: &ArchiveLimits) -> Result<TempDir> {
     let dir = tempfile::Builder::new()
         .prefix("ilcosim-fmu-")
         .tempdir()
+        .map(UnpackedDir::new)
         .map_err(|source| ImportError::Io {
             path: std::env::temp_dir(),
             source,

@@ -5,8 +5,8 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicUsize;
 use std::sync::Arc;
 
+use super::unpacked::UnpackedDir;
 use model_description::{CoSimulation, ModelDescription, ScalarVariable};
-use tempfile::TempDir;
 
 use super::archive::{self, ArchiveLimits};
 use super::error::{ImportError, Result};
@@ -37,7 +37,7 @@ pub(crate) struct Shared {
     pub(crate) resource_uri: String,
     /// Number of live instances (for `canBeInstantiatedOnlyOncePerProcess`).
     pub(crate) instances: AtomicUsize,
-    dir: TempDir,
+    dir: UnpackedDir,
 }
 
 impl Fmu {

@@ -5,7 +5,7 @@ use std::fs;
 use std::io::Read;
 use std::path::{Path, PathBuf};
 
-use tempfile::TempDir;
+use crate::importer::UnpackedDir;
 
 use super::error::{Result, SspError};
 use super::model::SystemStructure;
@@ -24,14 +24,14 @@ pub struct Ssp {
     /// What was read but ignored, one message each (file, line and element named).
     pub warnings: Vec<String>,
     /// The unpacked `.ssp` (`None` for a plain `.ssd`).
-    unpacked: Option<TempDir>,
+    unpacked: Option<UnpackedDir>,
 }
 
 impl Ssp {
     /// The directory an `.ssp` was unpacked into (removed when this is dropped); `None` for a
     /// plain `.ssd` file.
     pub fn unpacked_dir(&self) -> Option<&Path> {
-        self.unpacked.as_ref().map(TempDir::path)
+        self.unpacked.as_ref().map(UnpackedDir::path)
     }
 }
 
