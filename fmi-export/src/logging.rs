@@ -97,8 +97,7 @@ pub struct CategoryMask(AtomicU32);
 
 impl CategoryMask {
     /// The mask after `fmi2Instantiate`: with `loggingOn` every category, otherwise only the
-    /// error and warning categories (so problems reach the user unless switched off
-    /// explicitly with `fmi2SetDebugLogging`).
+    /// error and warning categories (so problems reach the user).
     pub fn initial(logging_on: bool) -> Self {
         let mask = if logging_on {
             u32::MAX
@@ -112,15 +111,20 @@ impl CategoryMask {
         categories.iter().fold(0, |acc, c| acc | c.bit())
     }
 
-    /// Applies `fmi2SetDebugLogging`: `logging_on` with no categories enables all of them,
-    /// `logging_on` with categories enables exactly those, and `!logging_on` disables all.
+    /// Applies `fmi2SetDebugLogging`, which controls debug logging (FMI 2.0, 2.1.5):
+    /// `logging_on` with no categories enables all categories, `logging_on` with categories
+    /// enables exactly those, and `!logging_on` disables all, except that the reason of an
+    /// fmi2Error or fmi2Fatal (`logStatusError`) is always passed on: it is no debug
+    /// message, and a failed call without one leaves the user guessing (as in the Modelica
+    /// Association's Reference FMUs).
     pub fn set(&self, logging_on: bool, categories: &[Category]) {
         let mask = match (logging_on, categories.is_empty()) {
             (false, _) => 0,
             (true, true) => u32::MAX,
             (true, false) => Self::bits(categories),
         };
-        self.0.store(mask, Ordering::Relaxed);
+        self.0
+            .store(mask | Category::STATUS_ERROR.bit(), Ordering::Relaxed);
     }
 
     /// Whether `category` is passed to the logger.

@@ -554,13 +554,27 @@ fn debug_logging_follows_the_categories() {
     assert_eq!(log.len(), 1);
     assert_eq!(log[0].category, "logStatusError");
 
-    // Logging off: nothing at all, not even errors.
-    let inst = Inst::new("silent");
+    // Only calls: no other debug message, but the reason of an error still comes.
+    let only_calls = [c"logCalls".as_ptr()];
+    // SAFETY: one valid category string.
+    let status = unsafe { (api().set_debug_logging.unwrap())(inst.c, 1, 1, only_calls.as_ptr()) };
+    assert_eq!(status, OK);
+    inst.sink.take();
+    assert_eq!(inst.do_step(0.0, 1e-3), ERROR); // the instance is in the error state
+    let categories: Vec<_> = inst.sink.take().into_iter().map(|e| e.category).collect();
+    assert_eq!(categories, ["logCalls", "logStatusError"]);
+
+    // Logging off: no debug message at all, errors still (they are not debug logging).
+    let inst = Inst::new("quiet");
     // SAFETY: no categories.
     let status = unsafe { (api().set_debug_logging.unwrap())(inst.c, 0, 0, ptr::null()) };
     assert_eq!(status, OK);
-    assert_eq!(inst.do_step(0.0, 1e-3), ERROR);
+    inst.initialize();
     assert!(inst.sink.take().is_empty());
+    assert_eq!(inst.do_step(0.5, 1e-3), ERROR); // wrong time: now 0
+    let log = inst.sink.take();
+    assert_eq!(log.len(), 1, "{log:?}");
+    assert_eq!(log[0].category, "logStatusError");
 
     // A NULL category entry is refused.
     let inst = Inst::new("null category");

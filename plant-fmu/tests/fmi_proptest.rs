@@ -2,8 +2,9 @@
 //! pointers, unknown value references, NaN, zero, negative and huge steps, wrong times,
 //! corrupt serialized states, calls in the wrong state) through the C ABI, checked call by
 //! call against a model of the FMI 2.0 state machine: the status is the one the standard
-//! and the FMU's documented checks prescribe, every fmi2Error is logged while error logging
-//! is on, nothing crashes, and a fresh instance afterwards behaves normally.
+//! and the FMU's documented checks prescribe, every fmi2Error is logged (whatever
+//! fmi2SetDebugLogging selected), nothing crashes, and a fresh instance afterwards behaves
+//! normally.
 
 mod fmi_support;
 
@@ -36,8 +37,6 @@ struct Model {
     time: f64,
     /// Whether the parameters would pass validation (only `m1` is ever made invalid).
     params_valid: bool,
-    /// Whether fmi2Error messages reach the logger (category logStatusError enabled).
-    errors_logged: bool,
     saved: Vec<(fmi2FMUstate, Saved)>,
     serialized: Option<(Vec<u8>, Saved)>,
 }
@@ -269,7 +268,6 @@ fn execute(inst: &Inst, m: &mut Model, op: &Op) -> (fmi2Status, Expect) {
                 }
             };
             if allowed_now && valid {
-                m.errors_logged = *on && matches!(cats, Categories::All | Categories::OnlyErrors);
                 (status, Expect::Ok)
             } else {
                 (status, Expect::Error)
@@ -556,7 +554,6 @@ proptest! {
             state: if initialized { S::StepComplete } else { S::Instantiated },
             time: 0.0,
             params_valid: true,
-            errors_logged: true,
             saved: Vec::new(),
             serialized: None,
         };
@@ -575,12 +572,10 @@ proptest! {
             prop_assert!(matches, "call {} {:?} in {:?}: status {} expected {:?}; log {:?}", i, op, before.state, status, expect, log);
             if status == ERROR {
                 m.state = S::Error;
-                if before.errors_logged {
-                    prop_assert!(
-                        log.iter().any(|e| e.status == ERROR && e.category == "logStatusError"),
-                        "call {} {:?}: fmi2Error without a log line: {:?}", i, op, log
-                    );
-                }
+                prop_assert!(
+                    log.iter().any(|e| e.status == ERROR && e.category == "logStatusError"),
+                    "call {} {:?}: fmi2Error without a log line: {:?}", i, op, log
+                );
             }
         }
         drop(inst);

@@ -197,7 +197,8 @@ step instead of stepping across the discontinuity.</li>
 <p>After <code>fmi2Instantiate</code> with <code>loggingOn</code> all categories are logged,
 without it only <code>logStatusError</code> and <code>logStatusWarning</code>.
 <code>fmi2SetDebugLogging(loggingOn = true)</code> with no categories enables all, with
-categories exactly those; <code>loggingOn = false</code> disables all.</p>
+categories exactly those; <code>loggingOn = false</code> disables all. The reason of a call
+that returns fmi2Error or fmi2Fatal (<code>logStatusError</code>) is logged in every case.</p>
 </body>
 </html>
 "#
