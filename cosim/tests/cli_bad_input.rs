@@ -82,6 +82,9 @@ fn missing_fmu_is_named() {
     );
     // The default FMU path is relative to the working directory.
     fails_naming(&["ilc", "--out", "r"], cwd, &["target/fmu/TwoLinkArm.fmu"]);
+    // The cause is said once, not once per error in the chain that shows it.
+    let (_, stderr) = cosim(&["simulate", "gone.fmu"], cwd);
+    assert_eq!(stderr.matches("(os error 2)").count(), 1, "{stderr}");
 }
 
 #[test]
