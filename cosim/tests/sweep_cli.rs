@@ -437,3 +437,31 @@ fn a_list_under_samples_draws_its_values_with_the_seeded_generator() {
     // Another seed draws other sets.
     assert_ne!(column(&run("other", "2", "2"), "m2"), m2);
 }
+
+#[test]
+fn a_sweep_whose_every_set_fails_is_an_error_with_the_reasons_written() {
+    let Some(fmu) = fmu("a_sweep_whose_every_set_fails_is_an_error") else {
+        return;
+    };
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("d");
+    let out = out.to_str().unwrap();
+    // tau1 is an input, which the controller drives: no set can run.
+    let stderr = fails(&[
+        "sweep",
+        "--fmu",
+        fmu.to_str().unwrap(),
+        "--trials",
+        "1",
+        "--param",
+        "tau1=1,2",
+        "--out",
+        out,
+    ]);
+    assert!(
+        stderr.contains("every set failed (set 0: variable 'tau1'")
+            && stderr.contains("it is an input the master sets at every communication point"),
+        "{stderr}"
+    );
+    assert_eq!(sets(Path::new(out)), [0, 1]);
+}

@@ -160,7 +160,17 @@ pub fn run(args: &SweepArgs, laws: &Laws) -> anyhow::Result<()> {
     }
     print_summary(&rows, &args.out);
     eprintln!("sweep: {:.1} s in all", started.elapsed().as_secs_f64());
-    Ok(())
+    let failed = SweepSummary::failed(&rows);
+    match failed.first() {
+        // Nothing was computed: an error, with the table of reasons written all the same.
+        Some(first) if failed.len() == rows.len() => Err(anyhow::anyhow!(
+            "every set failed (set {}: {}); the reasons are in {}",
+            first.set,
+            first.failure,
+            args.out.join("sweep.csv").display()
+        )),
+        _ => Ok(()),
+    }
 }
 
 /// The process's peak resident set size (`VmHWM` of /proc/self/status) in kB, if known.
