@@ -16,7 +16,9 @@ mod system_fixtures;
 use std::path::Path;
 
 use cosim::importer::{Fmu, Instance, ValueType, VariableRefs};
-use cosim::master::InputTable;
+use cosim::master::{
+    recorded_outputs, simulate, FmuSlave, InputTable, Restart, SimulationSpec, SlaveSetup,
+};
 use cosim::system::{run, Algorithm, RunOptions, SystemError, SystemRun};
 use system_fixtures::*;
 
@@ -517,4 +519,61 @@ fn the_system_slave_restarts_to_its_initial_state() {
         &names,
     );
     slave.terminate().unwrap();
+}
+
+#[test]
+fn the_driven_arm_example_is_the_arm_simulated_with_the_same_csv() {
+    let Some(fmu) = two_link_arm("the_driven_arm_example") else {
+        return;
+    };
+    let examples = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples");
+    let text = std::fs::read_to_string(examples.join("driven_arm.ssd")).unwrap();
+    let csv_path = examples.join("driven_arm.csv");
+    let csv = std::fs::read_to_string(&csv_path).unwrap();
+    let options = RunOptions {
+        input: Some(InputTable::from_csv(&csv_path).unwrap()),
+        ..RunOptions::default()
+    };
+    let result = run_ssd(&fmu, &text, &[], &options).unwrap();
+    // The same torques as the FMU's own inputs, through `simulate`.
+    let renamed = csv.replacen("time,shoulder,elbow", "time,tau1,tau2", 1);
+    let table = InputTable::from_csv_text(&renamed, Path::new("renamed.csv")).unwrap();
+    let opened = Fmu::open(&fmu).unwrap();
+    let spec = SimulationSpec::for_fmu(&opened, Some(0.0), Some(1.0), None);
+    let setup = SlaveSetup {
+        inputs: table.names().to_vec(),
+        outputs: recorded_outputs(&opened),
+        parameters: Vec::new(),
+        start_time: 0.0,
+        stop_time: Some(1.0),
+        restart: Restart::ResetAndInitialize,
+    };
+    let mut slave = FmuSlave::new(&opened, "arm", setup).unwrap();
+    let expected = simulate(&mut slave, Some(&table), &spec).unwrap();
+    assert_bitwise(&result.rows, &expected, &result.names);
+    // What examples/README.md says: the first torques are the static ones at q = (−1, 1)
+    // (point masses m1 = 6, m2 = 4 at l1 = l2 = 0.4, g = 9.8) to 4 digits, so the arm stays
+    // put (static friction holds the rest) until t = 0.5 s; then joint 1 turns and joint 2
+    // stays stuck.
+    let (g, l, c1, c12) = (9.8, 0.4, (-1.0f64).cos(), 0.0f64.cos());
+    let hold = [10.0 * g * l * c1 + 4.0 * g * l * c12, 4.0 * g * l * c12];
+    let first: Vec<f64> = csv
+        .lines()
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .skip(1)
+        .map(|v| v.parse().unwrap())
+        .collect();
+    for j in 0..2 {
+        assert!((first[j] - hold[j]).abs() < 5e-3, "{first:?} vs {hold:?}");
+    }
+    let q1: Vec<(f64, f64)> = result.rows.iter().map(|r| (r[0], r[1])).collect();
+    assert!(q1
+        .iter()
+        .filter(|(t, _)| *t <= 0.5)
+        .all(|(_, q)| *q == -1.0));
+    assert!(column(&result, "arm.q2").all(|q| q == 1.0));
+    let end = q1.last().unwrap().1;
+    assert!(end > -0.9, "q1(1 s) = {end}");
 }
