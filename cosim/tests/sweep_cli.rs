@@ -193,6 +193,10 @@ fn bad_specifications_name_the_problem() {
             vec!["friction_model", "not a Real"],
         ),
         (
+            vec!["--param", "tau1=1,2"],
+            vec!["`tau1` is an input the controller sets at every communication point"],
+        ),
+        (
             vec!["--param", "m1=6", "--param", "m1=7"],
             vec!["`m1` is swept twice"],
         ),
@@ -443,25 +447,24 @@ fn a_sweep_whose_every_set_fails_is_an_error_with_the_reasons_written() {
     let Some(fmu) = fmu("a_sweep_whose_every_set_fails_is_an_error") else {
         return;
     };
+    let fmu = fmu.to_str().unwrap();
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("d");
     let out = out.to_str().unwrap();
-    // tau1 is an input, which the controller drives: no set can run.
-    let stderr = fails(&[
-        "sweep",
-        "--fmu",
-        fmu.to_str().unwrap(),
-        "--trials",
-        "1",
-        "--param",
-        "tau1=1,2",
-        "--out",
-        out,
-    ]);
+    let sweep = |m1: &'static str| {
+        vec![
+            "sweep", "--fmu", fmu, "--trials", "1", "--param", m1, "--out", out,
+        ]
+    };
+    ok(&sweep("m1=5,6"));
+    assert!(Path::new(out).join("sweep.png").is_file());
+    // Negative masses, which the plant refuses at initialization: no set can run.
+    let stderr = fails(&sweep("m1=-1,-2"));
     assert!(
-        stderr.contains("every set failed (set 0: variable 'tau1'")
-            && stderr.contains("it is an input the master sets at every communication point"),
+        stderr.contains("every set failed (set 0: ") && stderr.contains("m1 = -1"),
         "{stderr}"
     );
     assert_eq!(sets(Path::new(out)), [0, 1]);
+    // The earlier sweep's plot does not stay beside the new table.
+    assert!(!Path::new(out).join("sweep.png").exists());
 }

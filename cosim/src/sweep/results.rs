@@ -42,7 +42,7 @@ pub fn prepare_results_dir(dir: &Path) -> Result<(), SweepError> {
 /// Prepares `dir` ([`prepare_results_dir`]) and writes the table, the manifest and the plot,
 /// each atomically (the table first, so a manifest always describes a complete table).
 /// Returns the reason the plot could not be drawn, if it could not (the data files are
-/// written regardless).
+/// written regardless, and an earlier plot in `dir` is removed).
 pub fn write_results(
     dir: &Path,
     manifest: &Manifest,
@@ -51,7 +51,21 @@ pub fn write_results(
     prepare_results_dir(dir)?;
     write_sweep_csv(&dir.join(SWEEP_CSV), &manifest.spec.param_names(), rows)?;
     manifest.write(dir)?;
-    Ok(plot_sweep(&dir.join(SWEEP_PNG), &manifest.spec, rows).err())
+    let png = dir.join(SWEEP_PNG);
+    let problem = plot_sweep(&png, &manifest.spec, rows).err();
+    if problem.is_some() {
+        // No plot of this sweep: an earlier sweep's must not stay beside its table.
+        match std::fs::remove_file(&png) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                return Err(SweepError::File {
+                    path: png,
+                    reason: format!("cannot remove the earlier sweep's plot: {e}"),
+                })
+            }
+            _ => {}
+        }
+    }
+    Ok(problem)
 }
 
 /// Reads the manifest and the table of `dir`, checking the table against the manifest's

@@ -3,6 +3,7 @@
 //! ([`Target`]).
 
 use crate::importer::Fmu;
+use crate::master::arm::arm_signals;
 use crate::master::{law_params, set_law_param, LAW_PARAM_PREFIX};
 use controller::IlcSettings;
 use model_description::Causality;
@@ -74,8 +75,8 @@ fn known_controller_names() -> String {
 
 impl Target {
     /// The target of parameter `name` for a controller of `joints` joints on `fmu`; a plant
-    /// name must be a Real parameter of the FMU (causality parameter or input). The error
-    /// says why the name is not usable.
+    /// name must be a Real parameter of the FMU (causality parameter, or an input the
+    /// controller does not drive). The error says why the name is not usable.
     pub fn resolve(name: &str, fmu: &Fmu, joints: usize) -> Result<Self, String> {
         if let Some(param) = name.strip_prefix(LAW_PARAM_PREFIX) {
             if param.is_empty() {
@@ -92,6 +93,11 @@ impl Target {
                 return Err(format!(
                     "`{name}` is not a parameter (its causality is {:?})",
                     variable.causality
+                ));
+            }
+            if arm_signals(joints).0.iter().any(|u| u == name) {
+                return Err(format!(
+                    "`{name}` is an input the controller sets at every communication point"
                 ));
             }
             return Ok(Self::Plant(name.to_owned()));
