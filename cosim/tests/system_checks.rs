@@ -620,6 +620,25 @@ fn external_inputs_are_connected_real_input_connectors_of_the_system() {
             value: Value::Real(2.0)
         }]
     );
+    // A bound value as well: it applies before initialization (1000 mm = 1 m), with one
+    // warning although the connector drives two inputs.
+    let gain = parameter("gain", "Real", "2", None);
+    let both = text
+        .replace(
+            &gain,
+            &(gain.clone() + &parameter("force", "Real", "1000", None)),
+        )
+        .replace(&connection("", "level", "A", "ni"), "");
+    let p = plan_inputs(&both, &["force"]).unwrap();
+    let warned = p.warnings.iter().filter(|w| {
+        w.contains("system connector 'force' has a value from")
+            && w.contains("the input's from the start time on")
+    });
+    assert_eq!(warned.count(), 1, "{:?}", p.warnings);
+    assert!(p.components[0].parameters.contains(&Assignment {
+        name: "u".into(),
+        value: Value::Real(1.0)
+    }));
     let cases: [(&[&str], &[&str]); 5] = [
         (
             &["force", "nope"],

@@ -74,7 +74,7 @@ impl SweepPlan {
         }
         let trajectory: Arc<dyn Trajectory> = Arc::new(PaperTrajectory::new());
         grid_steps(trajectory.duration(), run.step)
-            .map_err(|e| option(format!("--step {}", run.step), e.to_string()))?;
+            .map_err(|e| option(format!("--step {:?}", run.step), e.to_string()))?;
         let defaults = base_settings(run);
         let mut targets = Vec::with_capacity(params.len());
         let mut swept = Vec::with_capacity(params.len());

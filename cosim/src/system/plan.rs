@@ -866,8 +866,9 @@ impl<'s> Builder<'s> {
         }
         for value in &self.values {
             let name = value.connector.name.as_str();
+            let is_external = external.iter().any(|e| e == name);
             let Some((parameter, units, source)) = connector_values.get(name) else {
-                if external.iter().any(|e| e == name) {
+                if is_external {
                     continue;
                 }
                 let or_input = if value.connector.kind == ConnectorKind::Input {
@@ -909,6 +910,13 @@ impl<'s> Builder<'s> {
                 "{}.{}",
                 system.components[value.component].name, value.variable
             );
+            let warning = format!(
+                "system connector '{name}' has a value from {source} and is an external input: \
+                 the value applies during initialization, the input's from the start time on"
+            );
+            if is_external && !self.warnings.contains(&warning) {
+                self.warnings.push(warning);
+            }
             let source = format!("system connector '{}' ({source})", value.connector.name);
             let a = assignment(md, variable, &parameter, units, &full, &source)?;
             set(&mut assignments[value.component], a);
