@@ -17,7 +17,7 @@ pub enum ControllerError {
         reason: String,
     },
     /// A slice or vector has the wrong number of joints.
-    #[error("`{what}` has {got} joint value(s), expected {expected}")]
+    #[error("`{what}` has {got} joint value(s), but the trajectory has {expected} joint(s)")]
     JointCount {
         /// Which argument or field.
         what: String,

@@ -350,3 +350,21 @@ fn controller_types_can_move_between_threads() {
     send::<TrialMemory>();
     send::<TrialRecord>();
 }
+
+#[test]
+fn gains_for_another_number_of_joints_than_the_trajectory_s_name_both() {
+    // One joint: q1 = t² sampled on [0, 1].
+    let text: String = std::iter::once("time,q1\n".to_owned())
+        .chain((0..=10).map(|k| format!("{},{}\n", k as f64 / 10.0, (k * k) as f64 / 100.0)))
+        .collect();
+    let trajectory =
+        controller::CsvTrajectory::from_reader(std::path::Path::new("one.csv"), text.as_bytes())
+            .unwrap();
+    let err = IlcController::new(Arc::new(trajectory), &IlcSettings::paper(), 1e-3)
+        .err()
+        .expect("the paper's gains are for two joints");
+    assert_eq!(
+        err.to_string(),
+        "`kp` has 2 joint value(s), but the trajectory has 1 joint(s)"
+    );
+}

@@ -26,10 +26,13 @@ pub fn finite(text: &str) -> Result<f64, String> {
 
 /// A whole number ≥ 1 (trial counts).
 pub fn at_least_one(text: &str) -> Result<u64, String> {
-    let v: u64 = text
-        .trim()
-        .parse()
-        .map_err(|_| format!("`{text}` is not a whole number"))?;
+    let v: u64 = text.trim().parse().map_err(|e: std::num::ParseIntError| {
+        if *e.kind() == std::num::IntErrorKind::PosOverflow {
+            format!("`{text}` is too large (at most {})", u64::MAX)
+        } else {
+            format!("`{text}` is not a whole number")
+        }
+    })?;
     if v >= 1 {
         Ok(v)
     } else {
@@ -61,6 +64,13 @@ mod tests {
         assert_eq!(finite("-2.5"), Ok(-2.5));
         assert_eq!(at_least_one("400"), Ok(400));
         assert!(at_least_one("0").is_err() && at_least_one("-1").is_err());
+        assert_eq!(
+            at_least_one("99999999999999999999"),
+            Err("`99999999999999999999` is too large (at most 18446744073709551615)".into())
+        );
+        assert!(at_least_one("1.5")
+            .unwrap_err()
+            .contains("not a whole number"));
         assert_eq!(law_param(" gamma =0.25"), Ok(("gamma".into(), 0.25)));
         for bad in ["gamma", "=1", "gamma=NaN", "gamma=x"] {
             assert!(law_param(bad).is_err(), "{bad}");

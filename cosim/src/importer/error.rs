@@ -24,8 +24,9 @@ pub enum ImportError {
         /// The file.
         path: PathBuf,
     },
-    /// The `.fmu` file is not a readable zip archive (wrong format or truncated).
-    #[error("FMU {path} is not a valid zip archive (or is truncated): {reason}")]
+    /// The archive (an `.fmu`, or an `.ssp`) is not a readable zip archive (wrong format or
+    /// truncated).
+    #[error("{path} is not a valid zip archive (or is truncated): {reason}")]
     NotAZip {
         /// The file.
         path: PathBuf,
