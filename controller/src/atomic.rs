@@ -2,6 +2,11 @@
 //! it over the target. Readers see either the old or the complete new file, never a part.
 //! What is not a file is not replaced: a symbolic link is followed to the file it names,
 //! and a device, FIFO or socket (`/dev/null`, a named pipe) is written to.
+//!
+//! Also the list of this process's temporary files and directories ([`list_temporary`]):
+//! the temporary file of each write in progress, and whatever else a caller lists (cosim's
+//! unpacked FMUs), so that a signal handler, which exits without running destructors, can
+//! remove them first ([`remove_temporary`]).
 
 use crate::error::{ControllerError, Result};
 use std::fs::{self, File, OpenOptions};
@@ -10,21 +15,51 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Mutex, MutexGuard};
 
-/// The temporary files of the writes in progress in this process.
-static IN_PROGRESS: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+/// The temporary files and directories of this process.
+static TEMPORARY: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
 
-fn in_progress() -> MutexGuard<'static, Vec<PathBuf>> {
+fn temporary() -> MutexGuard<'static, Vec<PathBuf>> {
     // A panic while the list was locked leaves it usable: it holds only paths.
-    IN_PROGRESS
+    TEMPORARY
         .lock()
         .unwrap_or_else(std::sync::PoisonError::into_inner)
 }
 
-/// Removes the temporary files of the writes in progress in this process (best effort), for
-/// a signal handler that exits the process next: their targets keep what they held.
-pub fn remove_writes_in_progress() {
-    for tmp in in_progress().drain(..) {
-        let _ = fs::remove_file(tmp);
+/// Lists `path`, a file or directory this process removes when done with it, for
+/// [`remove_temporary`]; [`unlist_temporary`] when it is removed or kept after all.
+pub fn list_temporary(path: &Path) {
+    temporary().push(path.to_owned());
+}
+
+/// Takes `path` off the list of [`list_temporary`].
+pub fn unlist_temporary(path: &Path) {
+    temporary().retain(|p| p != path);
+}
+
+/// Whether `path` is on the list of [`list_temporary`].
+pub fn is_listed_temporary(path: &Path) -> bool {
+    temporary().iter().any(|p| p == path)
+}
+
+/// Removes every listed file and directory (best effort: what cannot be removed stays, as
+/// after SIGKILL), for a signal handler that exits the process next. A write in progress
+/// loses its temporary file and its target keeps what it held; removing the directory of a
+/// loaded library is safe on Unix, where the library stays mapped until the exit.
+pub fn remove_temporary() {
+    for path in temporary().drain(..) {
+        let _ = if path.is_dir() {
+            fs::remove_dir_all(path)
+        } else {
+            fs::remove_file(path)
+        };
+    }
+}
+
+/// Removes the file `path`; one that does not exist is no error.
+pub fn remove_if_present(path: &Path) -> io::Result<()> {
+    match fs::remove_file(path) {
+        Err(e) if e.kind() != io::ErrorKind::NotFound => Err(e),
+        _ => Ok(()),
     }
 }
 
@@ -100,7 +135,7 @@ fn replace(path: &Path, write: impl FnOnce(&mut dyn Write) -> io::Result<()>) ->
         std::process::id(),
         COUNTER.fetch_add(1, Ordering::Relaxed)
     ));
-    in_progress().push(tmp.clone());
+    list_temporary(&tmp);
     let result = (|| {
         let file = OpenOptions::new().write(true).create_new(true).open(&tmp)?;
         let mut out = BufWriter::new(file);
@@ -114,7 +149,7 @@ fn replace(path: &Path, write: impl FnOnce(&mut dyn Write) -> io::Result<()>) ->
         // The temporary file may not exist (open failed); nothing else to clean up.
         let _ = fs::remove_file(&tmp);
     }
-    in_progress().retain(|p| p != &tmp);
+    unlist_temporary(&tmp);
     result?;
     if let Ok(d) = File::open(&dir) {
         // Durability of the rename; not all filesystems support fsync on directories.

@@ -1,5 +1,6 @@
-//! `remove_writes_in_progress`, which removes the temporary files of every atomic write of
-//! the process: alone in its test binary, so that no other test's write is abandoned.
+//! `remove_temporary`, which removes the listed temporary files and directories of the
+//! process (those of every atomic write in progress among them): alone in its test binary,
+//! so that no other test's write is abandoned.
 
 use controller::atomic::write_atomically;
 use std::fs;
@@ -41,8 +42,14 @@ fn writes_in_progress_can_be_abandoned_leaving_their_targets_as_they_were() {
             .count()
     };
     assert_eq!(temporary(dir.path()), 1, "the write has its temporary file");
-    controller::atomic::remove_writes_in_progress();
+    // A listed directory (as cosim lists an unpacked FMU) goes too, with its content.
+    let unpacked = dir.path().join("unpacked");
+    fs::create_dir_all(unpacked.join("binaries")).unwrap();
+    controller::atomic::list_temporary(&unpacked);
+    controller::atomic::remove_temporary();
     assert_eq!(temporary(dir.path()), 0);
+    assert!(!unpacked.exists());
+    assert!(!controller::atomic::is_listed_temporary(&unpacked));
     wait.0.send(()).unwrap();
     // The abandoned write cannot complete; its target is untouched.
     assert!(writer.join().unwrap().is_err());

@@ -1,9 +1,8 @@
 //! SIGINT and SIGTERM. [`install`] (called by [`super::main`]) sets the one handler of the
 //! process. By default a signal ends the command at once with status 130, after removing
-//! what the exit would otherwise leave: the unpacked FMUs and SSPs
-//! ([`cosim::importer::remove_unpacked`]) and the temporary files of atomic writes in
-//! progress ([`controller::atomic::remove_writes_in_progress`]), whose targets keep their
-//! old content. A command that can stop cleanly (`cosim ilc`) asks for [`stop_flag`]: the
+//! what the exit would otherwise leave ([`controller::atomic::remove_temporary`]): the
+//! unpacked FMUs and SSPs and the temporary files of atomic writes in progress, whose targets
+//! keep their old content. A command that can stop cleanly (`cosim ilc`) asks for [`stop_flag`]: the
 //! first signal then only sets the flag, and a second one exits as above.
 
 use anyhow::Context;
@@ -25,8 +24,7 @@ pub fn install() -> anyhow::Result<()> {
                 eprintln!("\nstopping after the current trial (signal again to quit at once)");
             }
             _ => {
-                cosim::importer::remove_unpacked();
-                controller::atomic::remove_writes_in_progress();
+                controller::atomic::remove_temporary();
                 std::process::exit(130);
             }
         }

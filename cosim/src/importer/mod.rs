@@ -59,7 +59,7 @@ pub use library::{FMI2_CS_FUNCTIONS, PLATFORM};
 pub use logger::{LogHook, LogMessage, LOG_TARGET, RECENT_LOG_CAPACITY};
 pub use state::FmuState;
 pub use status::Status;
-pub use unpacked::{remove_unpacked, UnpackedDir};
+pub use unpacked::UnpackedDir;
 /// Typed parsing of a value for a variable of a model description (used by the system master).
 pub(crate) use variables::parse_value;
 pub use variables::{Assignment, Value, ValueType, VariableRefs};

@@ -17,7 +17,7 @@
 use super::plots::{plot_error_vs_trial, plot_trial_samples, TrialSignal};
 use super::summary::{read_summary, write_summary, SummaryError, SummaryRow};
 use super::trial_csv::{read_trial_series, write_trial_csv, Measured};
-use controller::atomic::write_atomically;
+use controller::atomic::{remove_if_present, write_atomically};
 use controller::{ControllerError, TrialMemory, TrialRecord};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -103,15 +103,10 @@ impl ResultsDir {
             self.dir.join("inputs.png"),
         ];
         for path in stale.iter().chain(&self.trial_files()?) {
-            match std::fs::remove_file(path) {
-                Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
-                    return Err(ResultsError::Dir {
-                        path: path.clone(),
-                        source: e,
-                    })
-                }
-                _ => {}
-            }
+            remove_if_present(path).map_err(|source| ResultsError::Dir {
+                path: path.clone(),
+                source,
+            })?;
         }
         Ok(())
     }

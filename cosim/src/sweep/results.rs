@@ -6,6 +6,7 @@ use super::outcome::SweepRow;
 use super::plot::plot_sweep;
 use super::spec::SweepError;
 use super::table::{read_sweep_csv, write_sweep_csv, SWEEP_CSV};
+use controller::atomic::remove_if_present;
 use std::path::Path;
 
 /// File name of the plot in a results directory.
@@ -55,15 +56,10 @@ pub fn write_results(
     let problem = plot_sweep(&png, &manifest.spec, rows).err();
     if problem.is_some() {
         // No plot of this sweep: an earlier sweep's must not stay beside its table.
-        match std::fs::remove_file(&png) {
-            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
-                return Err(SweepError::File {
-                    path: png,
-                    reason: format!("cannot remove the earlier sweep's plot: {e}"),
-                })
-            }
-            _ => {}
-        }
+        remove_if_present(&png).map_err(|e| SweepError::File {
+            path: png.clone(),
+            reason: format!("cannot remove the earlier sweep's plot: {e}"),
+        })?;
     }
     Ok(problem)
 }
