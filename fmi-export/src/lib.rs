@@ -30,6 +30,7 @@ mod instance;
 pub mod logging;
 pub mod machine;
 mod model;
+mod plan;
 mod registry;
 pub mod snapshot;
 #[cfg(test)]
