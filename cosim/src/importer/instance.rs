@@ -666,6 +666,7 @@ impl Instance {
         }
     }
 
+    #[inline]
     fn check_set(
         &self,
         function: &'static str,

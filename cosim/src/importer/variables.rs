@@ -130,6 +130,22 @@ impl SetRule {
         }
     }
 
+    /// The phases in which every variable with one of `rules` may be set.
+    fn all(rules: &[SetRule]) -> Self {
+        rules.iter().fold(
+            Self {
+                instantiated: true,
+                initialization: true,
+                stepping: true,
+            },
+            |all, rule| Self {
+                instantiated: all.instantiated && rule.instantiated,
+                initialization: all.initialization && rule.initialization,
+                stepping: all.stepping && rule.stepping,
+            },
+        )
+    }
+
     pub(crate) fn allows(self, phase: SetPhase) -> bool {
         match phase {
             SetPhase::Instantiated => self.instantiated,
@@ -252,6 +268,9 @@ pub struct VariableRefs {
     pub(crate) value_references: Vec<u32>,
     pub(crate) positions: Vec<usize>,
     pub(crate) rules: Vec<SetRule>,
+    /// When all of them may be set (computed once: a master sets the same references at
+    /// every step).
+    settable: SetRule,
 }
 
 impl VariableRefs {
@@ -262,13 +281,15 @@ impl VariableRefs {
         value_type: ValueType,
         positions: Vec<usize>,
     ) -> Self {
+        let rules: Vec<SetRule> = positions.iter().map(|&p| index.rule(p)).collect();
         Self {
             value_type,
             value_references: positions
                 .iter()
                 .map(|&p| description.model_variables[p].value_reference)
                 .collect(),
-            rules: positions.iter().map(|&p| index.rule(p)).collect(),
+            settable: SetRule::all(&rules),
+            rules,
             positions,
         }
     }
@@ -294,7 +315,11 @@ impl VariableRefs {
     }
 
     /// The first variable that may not be set in `phase`, if any.
+    #[inline]
     pub(crate) fn first_unsettable(&self, phase: SetPhase) -> Option<usize> {
+        if self.settable.allows(phase) {
+            return None;
+        }
         self.rules
             .iter()
             .zip(&self.positions)
