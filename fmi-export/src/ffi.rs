@@ -407,7 +407,7 @@ unsafe fn instantiate<M: Model>(
         Ok(model) => model,
         Err(message) => return fail(message),
     };
-    match registry::insert(Box::new(Slot::new(logger, Instance::new(model)))) {
+    match registry::insert(Slot::new(logger, Instance::new(model))) {
         Ok(handle) => ptr::without_provenance_mut(handle),
         Err(slot) => {
             slot.logger.emit(&Record::error(format!(
@@ -1083,7 +1083,7 @@ mod tests {
 
     fn instance_without_logger() -> fmi2Component {
         let logger = Logger::new(None, ptr::null_mut(), c"unit", false, &[]);
-        let handle = registry::insert(Box::new(Slot::new(logger, Instance::new(Echo::<0>))))
+        let handle = registry::insert(Slot::new(logger, Instance::new(Echo::<0>)))
             .unwrap_or_else(|_| panic!("registry full"));
         ptr::without_provenance_mut(handle)
     }

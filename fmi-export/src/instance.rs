@@ -5,7 +5,6 @@
 use super::failure::{CallResult, Failure};
 use super::logging::{Category, Record};
 use super::machine::State;
-use super::plan::{Plan, Source};
 use super::snapshot::Snapshot;
 use super::variables::{self, Access, BaseType, Value, VariableSpec};
 use super::Model;
@@ -44,8 +43,6 @@ pub struct Instance<M: Model> {
     /// queries from the current parameters and is told when a parameter changes.
     model: M,
     fmu_states: BTreeMap<usize, Snapshot<M>>,
-    /// The plan of the last array of value references read (`fmi2Get…`).
-    get_plan: Plan<M::Outputs>,
     /// Messages for the logger, collected during a call.
     pub records: Vec<Record>,
 }
@@ -62,7 +59,6 @@ impl<M: Model> Instance<M> {
             stop_time: None,
             model,
             fmu_states: BTreeMap::new(),
-            get_plan: Plan::default(),
             records: Vec::new(),
         }
     }
@@ -182,39 +178,37 @@ impl<M: Model> Instance<M> {
     }
 
     /// Reads the variables `vrs`, which must all be of base type `want`, calling `put` with
-    /// each position and value. Every reference is checked (or was, for a repeated array)
-    /// before any value is read, and the model's outputs are evaluated at most once: with the
-    /// direct-feedthrough ones only if one of those is asked for.
-    #[inline]
+    /// each position and value. Every reference is checked before any value is read, and the
+    /// model's outputs are evaluated at most once: with the direct-feedthrough ones only if
+    /// one of those is asked for.
     fn get_values(
         &mut self,
         want: BaseType,
         vrs: &[u32],
         mut put: impl FnMut(usize, Value),
     ) -> CallResult {
-        self.get_plan
-            .prepare(want, vrs, |vr| Self::lookup(vr, Some(want)))?;
-        let outputs = match self.get_plan.outputs() {
-            Some(feedthrough) => {
-                Some(
-                    self.model
-                        .outputs(&self.config, self.time, &self.inputs, feedthrough)?,
-                )
+        let mut outputs_wanted: Option<bool> = None;
+        for &vr in vrs {
+            if let Access::Output { feedthrough, .. } = Self::lookup(vr, Some(want))?.access {
+                outputs_wanted = Some(outputs_wanted == Some(true) || feedthrough);
             }
-            None => None,
-        };
-        for (i, source) in self.get_plan.sources().iter().enumerate() {
-            let value = match (source, &outputs) {
-                (Source::Input(j), _) => Value::Real(self.inputs[*j]),
-                (Source::Output(get), Some(o)) => Value::Real(get(o)),
-                (Source::Parameter(vr), _) => {
-                    let spec = &M::variables()[*vr as usize];
-                    spec.param_value(&self.config)
-                        .ok_or_else(|| Failure::fatal(format!("{} has no value", spec.name)))?
-                }
-                (Source::Output(_), None) => {
-                    return Err(Failure::fatal("an output read without the outputs"))
-                }
+        }
+        let outputs = outputs_wanted
+            .map(|feedthrough| {
+                let (config, time, inputs) = (&self.config, self.time, &self.inputs);
+                self.model.outputs(config, time, inputs, feedthrough)
+            })
+            .transpose()?;
+        let table = M::variables();
+        for (i, &vr) in vrs.iter().enumerate() {
+            // Checked above: a variable of the table.
+            let spec = &table[vr as usize];
+            let value = match (&spec.access, &outputs) {
+                (Access::Input(j), _) => Value::Real(self.inputs[*j]),
+                (Access::Output { get, .. }, Some(o)) => Value::Real(get(o)),
+                _ => spec
+                    .param_value(&self.config)
+                    .ok_or_else(|| Failure::fatal(format!("{} has no value", spec.name)))?,
             };
             put(i, value);
         }
@@ -278,7 +272,6 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2GetReal`.
-    #[inline]
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> CallResult {
         self.get_values(BaseType::Real, vrs, |i, v| {
             if let Value::Real(x) = v {

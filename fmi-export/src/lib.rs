@@ -30,7 +30,6 @@ mod instance;
 pub mod logging;
 pub mod machine;
 mod model;
-mod plan;
 mod registry;
 pub mod snapshot;
 #[cfg(test)]

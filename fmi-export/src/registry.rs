@@ -105,7 +105,7 @@ static TABLE: Table<CAPACITY> = Table::new();
 
 /// Registers `slot` and returns its handle, or gives it back if [`CAPACITY`] instances are
 /// live.
-pub fn insert<M: Model>(slot: Box<Slot<M>>) -> Result<usize, Box<Slot<M>>> {
+pub fn insert<M: Model>(slot: Slot<M>) -> Result<usize, Slot<M>> {
     TABLE.insert(slot)
 }
 
@@ -124,8 +124,8 @@ impl<const N: usize> Table<N> {
     }
 
     /// See [`insert`].
-    pub fn insert<M: Model>(&self, slot: Box<Slot<M>>) -> Result<usize, Box<Slot<M>>> {
-        let boxed = Box::into_raw(slot);
+    pub fn insert<M: Model>(&self, slot: Slot<M>) -> Result<usize, Slot<M>> {
+        let boxed = Box::into_raw(Box::new(slot));
         for (index, entry) in self.entries.iter().enumerate() {
             let word = entry.word.load(Ordering::Relaxed);
             if word & (LIVE | BUSY) != 0 {
@@ -145,7 +145,7 @@ impl<const N: usize> Table<N> {
             return Ok(handle(index, generation));
         }
         // SAFETY: `boxed` came from Box::into_raw above and was not published.
-        Err(unsafe { Box::from_raw(boxed) })
+        Err(*unsafe { Box::from_raw(boxed) })
     }
 
     /// See [`acquire`].
@@ -250,9 +250,9 @@ mod tests {
     use std::sync::atomic::AtomicUsize;
     use std::sync::Barrier;
 
-    fn slot<const ID: u8>() -> Box<Slot<Echo<ID>>> {
+    fn slot<const ID: u8>() -> Slot<Echo<ID>> {
         let logger = Logger::new(None, ptr::null_mut(), c"unit", false, &[]);
-        Box::new(Slot::new(logger, Instance::new(Echo::<ID>)))
+        Slot::new(logger, Instance::new(Echo::<ID>))
     }
 
     fn remove<M: Model, const N: usize>(
