@@ -1,23 +1,18 @@
 """Fixtures of the FMPy tests: the FMU under test (ILCOSIM_FMU, else target/fmu/TwoLinkArm.fmu,
 as `cargo xtask fmu` writes it), its model description and an extracted copy."""
 
-import os
-import pathlib
 import shutil
 
 import pytest
 from fmpy import extract, read_model_description
 
-REPO = pathlib.Path(__file__).resolve().parents[2]
+from artifacts import artifact
 
 
 @pytest.fixture(scope="session")
 def fmu_path():
     """Absolute path of TwoLinkArm.fmu; fails with a hint when it was not built."""
-    path = pathlib.Path(os.environ.get("ILCOSIM_FMU", REPO / "target" / "fmu" / "TwoLinkArm.fmu"))
-    if not path.is_file():
-        pytest.fail(f"{path} does not exist: build it with `cargo xtask fmu` (or set ILCOSIM_FMU)")
-    return str(path)
+    return str(artifact("ILCOSIM_FMU"))
 
 
 @pytest.fixture(scope="session")

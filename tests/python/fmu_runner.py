@@ -16,7 +16,6 @@ def torque_program(t):
     """A deterministic torque program: the frictionless inverse dynamics of the paper's
     trajectory scaled down by 10 %, so that friction and the shortfall make the arm lag, stop
     and stick near the velocity reversals."""
-    from arm import inverse_dynamics_torque
 
     return [0.9 * x for x in inverse_dynamics_torque(t)]
 

@@ -4,24 +4,16 @@ inputs and no memory gives tau = q''_d + Kp e + Kv de computed here independentl
 
 The FMU is ILCOSIM_CONTROLLER_FMU, else target/fmu/IlcController.fmu (`cargo xtask fmu`)."""
 import math
-import os
-import pathlib
 
 import pytest
 from fmpy import read_model_description, simulate_fmu
 from fmpy.validation import validate_fmu
 
-REPO = pathlib.Path(__file__).resolve().parents[2]
-
+from artifacts import artifact
 
 @pytest.fixture(scope="module")
 def controller_fmu():
-    path = pathlib.Path(
-        os.environ.get("ILCOSIM_CONTROLLER_FMU", REPO / "target" / "fmu" / "IlcController.fmu")
-    )
-    if not path.is_file():
-        pytest.fail(f"{path} does not exist: build it with `cargo xtask fmu`")
-    return str(path)
+    return str(artifact("ILCOSIM_CONTROLLER_FMU"))
 
 
 def test_fmpy_validation_reports_no_problem(controller_fmu):

@@ -21,7 +21,6 @@ Needs ILCOSIM_COSIM, ILCOSIM_FMU and ILCOSIM_CONTROLLER_FMU (set by `cargo xtask
 import csv
 import json
 import math
-import os
 import pathlib
 import re
 import shutil
@@ -36,6 +35,8 @@ from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 from scipy.interpolate import CubicSpline
 
+from artifacts import artifact
+
 REPO = pathlib.Path(__file__).resolve().parents[2]
 SSD = REPO / "examples" / "ilc_system.ssd"
 TRIALS = 5
@@ -43,13 +44,6 @@ H = 1e-3
 OMEGA = 2 * math.pi
 # The paper's gains (cosim ilc has no gain option): Kp = diag(160, 80), Kv = diag(80, 40).
 KP, KV = (160.0, 80.0), (80.0, 40.0)
-
-
-def env_path(name):
-    value = os.environ.get(name)
-    if not value:
-        pytest.skip(f"{name} is not set (cargo xtask test sets it)")
-    return pathlib.Path(value)
 
 
 def run(*args):
@@ -84,8 +78,8 @@ def error_l1(result, n_samples):
 def exported(tmp_path_factory):
     """The run (5 trials, stribeck) and the system directory: ilc_system.ssd next to
     resources/TwoLinkArm.fmu and the exported resources/IlcController.fmu."""
-    cosim, arm = env_path("ILCOSIM_COSIM"), env_path("ILCOSIM_FMU")
-    template = env_path("ILCOSIM_CONTROLLER_FMU")
+    cosim, arm = artifact("ILCOSIM_COSIM"), artifact("ILCOSIM_FMU")
+    template = artifact("ILCOSIM_CONTROLLER_FMU")
     root = tmp_path_factory.mktemp("export")
     system = root / "system"
     (system / "resources").mkdir(parents=True)

@@ -27,6 +27,8 @@ import numpy as np
 import pytest
 from fmpy import read_model_description
 
+from artifacts import artifact
+
 SCRIPT = pathlib.Path(__file__).resolve().parent / "pythonfmu" / "pd_controller.py"
 INPUTS = ("q1", "q2", "dq1", "dq2")
 OUTPUTS = ("tau1", "tau2")
@@ -91,10 +93,7 @@ def with_initial_unknowns(xml):
 @pytest.fixture(scope="module")
 def cosim():
     """The release `cosim` binary (ILCOSIM_COSIM)."""
-    path = os.environ.get("ILCOSIM_COSIM")
-    if not path:
-        pytest.skip("ILCOSIM_COSIM is not set (cargo xtask test sets it)")
-    return path
+    return str(artifact("ILCOSIM_COSIM"))
 
 
 def libpython():

@@ -6,7 +6,6 @@ TwoLinkArm.fmu in `cosim run`, and the result equals the same system with IlcCon
 ILCOSIM_FMU and ILCOSIM_COSIM are set by `cargo xtask test`; without them the tests skip.
 """
 
-import os
 import pathlib
 import subprocess
 import zipfile
@@ -15,6 +14,7 @@ import numpy as np
 import pytest
 from fmpy import read_model_description
 
+from artifacts import artifact
 from test_pythonfmu import (  # noqa: F401 (pytest fixtures)
     H,
     INPUTS,
@@ -73,20 +73,13 @@ def write_loop_ssd(directory, controller_fmu, arm_fmu):
 
 @pytest.fixture(scope="module")
 def arm_and_ilc_controller():
-    """TwoLinkArm.fmu (ILCOSIM_FMU) and IlcController.fmu (ILCOSIM_CONTROLLER_FMU, else next to
-    the arm, where `cargo xtask fmu` writes both)."""
-    arm = os.environ.get("ILCOSIM_FMU")
-    if not arm:
-        pytest.skip("ILCOSIM_FMU is not set (cargo xtask test sets it)")
-    controller = pathlib.Path(os.environ.get("ILCOSIM_CONTROLLER_FMU",
-                                             pathlib.Path(arm).parent / "IlcController.fmu"))
-    if not controller.is_file():
-        pytest.fail(f"{controller} does not exist: build it with `cargo xtask fmu`")
+    """TwoLinkArm.fmu (ILCOSIM_FMU) and IlcController.fmu (ILCOSIM_CONTROLLER_FMU)."""
+    arm, controller = artifact("ILCOSIM_FMU"), artifact("ILCOSIM_CONTROLLER_FMU")
     with zipfile.ZipFile(controller) as archive:
         if "resources/memory.json" in archive.namelist():
             pytest.fail(f"{controller} carries a learned memory; this test needs the plain "
                         "PD + q''_d controller (build without ILCOSIM_CONTROLLER_MEMORY)")
-    return pathlib.Path(arm), controller
+    return arm, controller
 
 
 def cosim_run(cosim, ssd, out_csv, algorithm):

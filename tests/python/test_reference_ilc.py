@@ -14,7 +14,6 @@ and far below what a wrong sign, gain or grid offset would give (above 1e-2).
 
 import csv
 import math
-import os
 import pathlib
 import subprocess
 
@@ -22,6 +21,8 @@ import numpy as np
 import pytest
 
 from arm import PAPER_ARM, coriolis, gravity, mass_matrix
+
+from artifacts import artifact
 
 KP = (160.0, 80.0)
 KV = (80.0, 40.0)
@@ -82,9 +83,7 @@ def reference_errors(friction, trials):
 
 def cosim_errors(fmu_path, friction, out_dir):
     """error_l1 per trial as `cosim ilc` writes them to summary.csv."""
-    cosim = os.environ.get("ILCOSIM_COSIM")
-    if not cosim:
-        pytest.skip("ILCOSIM_COSIM is not set (cargo xtask test sets it)")
+    cosim = str(artifact("ILCOSIM_COSIM"))
     subprocess.run(
         [cosim, "ilc", "--fmu", fmu_path, "--friction", friction, "--trials", str(TRIALS),
          "--out", str(out_dir)],

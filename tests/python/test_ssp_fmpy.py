@@ -29,7 +29,6 @@ output otherwise (the three-arm chain).
 """
 
 import csv
-import os
 import pathlib
 import re
 import subprocess
@@ -41,6 +40,8 @@ from fmpy import read_model_description
 from fmpy.ssp.simulation import simulate_ssp
 from fmpy.ssp.ssd import Parameter, ParameterSet, read_ssd
 
+from artifacts import artifact
+
 REPO = pathlib.Path(__file__).resolve().parents[2]
 EXAMPLE = REPO / "examples" / "two_arms"
 H = 2.0**-10  # exactly representable: FMPy's accumulated time stays on the grid k*H
@@ -51,10 +52,7 @@ OUTPUTS = ("q1", "q2", "dq1", "dq2", "tau_f1", "tau_f2")
 @pytest.fixture(scope="session")
 def cosim_binary():
     """The release `cosim` binary (ILCOSIM_COSIM, as `cargo xtask test` sets it)."""
-    path = pathlib.Path(os.environ.get("ILCOSIM_COSIM", REPO / "target" / "release" / "cosim"))
-    if not path.is_file():
-        pytest.fail(f"{path} does not exist: build it with `cargo build --release -p cosim` (or set ILCOSIM_COSIM)")
-    return str(path)
+    return str(artifact("ILCOSIM_COSIM"))
 
 
 def pack(directory, files, ssd_text, fmu_path):
