@@ -89,7 +89,8 @@ pub fn parse(args: &[String]) -> Result<Options> {
     })
 }
 
-fn names() -> String {
+/// The targets' names, comma-separated.
+pub fn names() -> String {
     TARGETS.map(|(name, _)| name).join(", ")
 }
 

@@ -14,13 +14,15 @@ mod util;
 use anyhow::{bail, Context, Result};
 use std::process::ExitCode;
 
+/// The usage text; `{fuzz_targets}` is replaced by [`fuzz::names`].
 const USAGE: &str = "\
 usage: cargo xtask <command>
 
 commands:
   setup            install what is missing: libclang-dev, fonts-dejavu-core and python3-venv
                    through apt-get, and the pinned Python venv .venv/ (tests/requirements.txt)
-  fmu              build the release plant library and write <target>/fmu/TwoLinkArm.fmu
+  fmu              build the release plant and controller libraries and write
+                   <target>/fmu/TwoLinkArm.fmu and <target>/fmu/IlcController.fmu
   test             setup, cargo fmt --check, clippy -D warnings, fmu, cargo test --release,
                    then the FMPy tests (pytest tests/python); stops at the first failure
   demo [--trials N]
@@ -29,10 +31,14 @@ commands:
   bench [--quick]  benchmarks (criterion, FMPy, scipy, cosim sweep) and one table of the
                    performance ratios of docs/performance.md; --quick runs in under a minute
   fuzz [--seconds S] [--runs N] [--target NAME]
-                   run the cargo-fuzz targets of fuzz/ (model_description, fmu_open,
-                   fmu_state, ssp) for S seconds each (default 60) or N executions each,
-                   installing cargo-fuzz if missing
+                   run the cargo-fuzz targets of fuzz/ for S seconds each (default 60)
+                   or N executions each, installing cargo-fuzz if missing; the targets:
+                   {fuzz_targets}
 ";
+
+fn usage() -> String {
+    USAGE.replace("{fuzz_targets}", &fuzz::names())
+}
 
 /// A parsed command line.
 #[derive(Debug, PartialEq, Eq)]
@@ -99,7 +105,7 @@ fn run(task: Task) -> Result<()> {
         Task::Fuzz(options) => fuzz::run(&ws, &options),
         Task::Bench(options) => bench::run(&ws, options),
         Task::Help => {
-            print!("{USAGE}");
+            print!("{}", usage());
             Ok(())
         }
     }
@@ -110,7 +116,7 @@ fn main() -> ExitCode {
     let task = match parse(&args) {
         Ok(task) => task,
         Err(err) => {
-            eprintln!("xtask: {err:#}\n\n{USAGE}");
+            eprintln!("xtask: {err:#}\n\n{}", usage());
             return ExitCode::from(2);
         }
     };
@@ -129,6 +135,15 @@ mod tests {
 
     fn args(line: &str) -> Vec<String> {
         line.split_whitespace().map(String::from).collect()
+    }
+
+    #[test]
+    fn the_usage_names_every_fuzz_target() {
+        let text = usage();
+        assert!(!text.contains('{'), "a placeholder is left: {text}");
+        for (name, _) in fuzz::TARGETS {
+            assert!(text.contains(name), "{name} missing from the usage");
+        }
     }
 
     #[test]

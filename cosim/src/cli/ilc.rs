@@ -68,7 +68,10 @@ pub struct IlcArgs {
     #[arg(long, value_name = "METHOD", default_value = "restore",
           value_parser = |s: &str| s.parse::<Restart>())]
     restart: Restart,
-    /// Results directory (default: results/<friction>).
+    /// Results directory (default: results/<friction>): summary.csv (a row per trial),
+    /// memory.json (the trial memory), trials/trial_NNNN.csv (the samples of trials 1, 2, 5,
+    /// 10, 20, 50, 100, ... and of the last) and the plots error_vs_trial.png, errors.png and
+    /// inputs.png
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
     /// After the run, write an IlcController FMU (atomically) that replays the feedforward
