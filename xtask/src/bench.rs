@@ -13,9 +13,9 @@
 //!    FMPy, `fmpy.simulate_fmu` on the default experiment (unpacked, and from the file), and
 //!    scipy's DOP853 on the same
 //!    equations (`fmpy.txt`);
-//! 4. `cosim sweep` (release build) on 1 worker and on all cores, timed by the sweep itself
-//!    (its `ran N sets in T s ...; peak RSS K kB` line) and checked to give the same
-//!    `sweep.csv`.
+//! 4. `cosim sweep` (release build) on 1 worker and on all cores in alternating pairs, timed
+//!    by the sweep itself (its `ran N sets in T s ...; peak RSS K kB` line) and checked to
+//!    give the same `sweep.csv`; ratio 5 is the median of the pair ratios.
 //!
 //! Then prints the table of medians and ratios against the issue's targets and writes it to
 //! `<target>/bench/table.txt`. `--quick` shortens every measurement (criterion: 0.5 s warm-up,
@@ -112,6 +112,8 @@ struct SweepRun {
 const SWEEP_SETS: usize = 16;
 /// ILC trials per set of the timed sweep.
 const SWEEP_TRIALS: usize = 40;
+/// Timed pairs of sweeps (1 worker, then all), after one warm-up pair.
+const SWEEP_PAIRS: usize = 7;
 
 /// Runs `cosim sweep` on `jobs` workers into `out` and reads its timing line.
 fn sweep(cosim: &Path, fmu: &Path, out: &Path, jobs: usize) -> Result<SweepRun> {
@@ -260,12 +262,13 @@ pub fn run(ws: &Workspace, options: Options) -> Result<()> {
     util::run(&mut ws.cargo(["build", "--release", "-p", "cosim", "--bin", "cosim"]))?;
     let cosim = ws.release_dir().join("cosim");
     let cores = std::thread::available_parallelism().map_or(1, usize::from);
-    // Alternating runs, three of each: the host's speed drifts, and one run per worker count
-    // can read above the core count.
-    let repeats = 3;
+    // Pairs of runs, 1 worker then all: the host's speed drifts within minutes (one run per
+    // worker count can read above the core count), but hardly within a pair, so ratio 5 is
+    // the median of the pair ratios. The first pair (page cache, CPU frequency) is not
+    // counted; every pair's results are compared.
     let mut one = Vec::new();
     let mut all = Vec::new();
-    for r in 0..repeats {
+    for r in 0..=SWEEP_PAIRS {
         one.push(sweep(&cosim, &fmu, &out.join(format!("sweep-1-{r}")), 1)?);
         all.push(sweep(
             &cosim,
@@ -282,8 +285,15 @@ pub fn run(ws: &Workspace, options: Options) -> Result<()> {
         );
     }
     let sets = SWEEP_SETS as f64;
+    let (one, all) = (&one[1..], &all[1..]);
     let t_one = median(one.iter().map(|r| r.seconds).collect());
     let t_all = median(all.iter().map(|r| r.seconds).collect());
+    let pair_ratios: Vec<f64> = one
+        .iter()
+        .zip(all)
+        .map(|(a, b)| a.seconds / b.seconds)
+        .collect();
+    let r5 = median(pair_ratios.clone());
     let kb_one = median(one.iter().map(|r| r.peak_kb).collect());
     let kb_all = median(all.iter().map(|r| r.peak_kb).collect());
 
@@ -436,7 +446,6 @@ pub fn run(ws: &Workspace, options: Options) -> Result<()> {
             p.get(&format!("scipy.{case}.reference_diff"))?
         );
     }
-    let r5 = t_one / t_all;
     row(
         &mut t,
         &format!("5 cosim sweep sets/s, {cores} workers / 1 worker"),
@@ -448,8 +457,14 @@ pub fn run(ws: &Workspace, options: Options) -> Result<()> {
     );
     let _ = writeln!(
         t,
-        "  peak RSS {:.1} MiB on 1 worker, {:.1} MiB on {cores}: {:.2} MiB per extra worker; \
-         results identical",
+        "  medians of {SWEEP_PAIRS} pairs of runs (1 worker, then {cores}), ratio = median of the \
+         pair ratios ({}); peak RSS {:.1} MiB on 1 worker, {:.1} MiB on {cores}: {:.2} MiB per \
+         extra worker; results identical",
+        pair_ratios
+            .iter()
+            .map(|r| format!("{r:.2}"))
+            .collect::<Vec<_>>()
+            .join(" "),
         kb_one / 1024.0,
         kb_all / 1024.0,
         (kb_all - kb_one) / 1024.0 / (cores.max(2) - 1) as f64
