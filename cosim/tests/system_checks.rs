@@ -538,7 +538,7 @@ fn system_parameter_connectors_pass_their_bound_value_to_components() {
     assert_mentions(
         &err,
         &[
-            "parameter 'gain'",
+            "system connector 'gain' (parameter) of system",
             "feeds A.k by connection gain -> A.k but has no value",
         ],
     );
@@ -579,7 +579,7 @@ fn external_inputs_are_connected_real_input_connectors_of_the_system() {
     assert_mentions(
         &err,
         &[
-            "parameter 'force'",
+            "system connector 'force' (input) of system",
             "feeds A.u by connection force -> A.u but has no value",
             "as an external input (`cosim run --input`)",
         ],

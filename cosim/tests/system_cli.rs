@@ -209,7 +209,7 @@ fn run_takes_the_system_inputs_from_a_csv_like_the_library() {
     );
     assert_mentions(
         &unforced.unwrap_err(),
-        &["parameter 'torque'", "has no value"],
+        &["system connector 'torque' (input)", "has no value"],
     );
     // A column that is no input connector, and a bad cell, each fail naming the problem;
     // the result of the good run stays as it was.

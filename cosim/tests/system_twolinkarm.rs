@@ -297,7 +297,11 @@ fn external_inputs_drive_every_connected_input_like_a_hand_written_loop_bitwise(
     let err = run_ssd(&fmu, &driven_arms(), &[], &options(Algorithm::Jacobi)).unwrap_err();
     assert_mentions(
         &err,
-        &["parameter 'torque1'", "has no value", "`cosim run --input`"],
+        &[
+            "system connector 'torque1' (input)",
+            "has no value",
+            "`cosim run --input`",
+        ],
     );
 }
 

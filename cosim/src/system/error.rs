@@ -107,6 +107,26 @@ pub enum SystemError {
         /// Why.
         problem: String,
     },
+    /// A connector of the system that feeds a component has no value.
+    #[error(
+        "system connector '{connector}' ({kind}) of system '{system}' feeds {target} by \
+         connection {connection} but has no value: give it one in the system's \
+         ParameterBindings{hint}"
+    )]
+    Unbound {
+        /// The connector's name.
+        connector: String,
+        /// Its kind (`input` or `parameter`).
+        kind: String,
+        /// The system's name.
+        system: String,
+        /// The component variable it feeds, `component.variable`.
+        target: String,
+        /// The connection, as `from -> to`.
+        connection: String,
+        /// For an input connector, how to give it values over time instead; else empty.
+        hint: &'static str,
+    },
     /// A component's own step does not fit the system step.
     #[error("component '{component}': {problem}")]
     ComponentStep {

@@ -877,17 +877,16 @@ impl<'s> Builder<'s> {
                 } else {
                     ""
                 };
-                return Err(SystemError::Parameter {
-                    parameter: value.connector.name.clone(),
-                    source_name: format!("system '{}'", system.name),
-                    problem: format!(
-                        "the system connector ({}) feeds {}.{} by connection {} but has no value: \
-                         give it one in the system's ParameterBindings{or_input}",
-                        value.connector.kind,
-                        system.components[value.component].name,
-                        value.variable,
-                        value.connection
+                return Err(SystemError::Unbound {
+                    connector: value.connector.name.clone(),
+                    kind: value.connector.kind.to_string(),
+                    system: system.name.clone(),
+                    target: format!(
+                        "{}.{}",
+                        system.components[value.component].name, value.variable
                     ),
+                    connection: value.connection.clone(),
+                    hint: or_input,
                 });
             };
             // A value without its own unit is in the unit the connector declares.
