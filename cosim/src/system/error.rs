@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use crate::importer::ImportError;
 use crate::master::MasterError;
-use crate::ssp::SspError;
+use crate::ssp::{ConnectorKind, SspError};
 
 /// Everything that can go wrong between reading an SSP and the last communication point.
 #[derive(Debug, thiserror::Error)]
@@ -109,21 +109,19 @@ pub enum SystemError {
     },
     /// A connector of the system that feeds a component has no value.
     #[error(
-        "system connector '{connector}' ({kind}) of system '{system}' feeds {target} by \
-         connection {connection} but has no value: give it one in the system's \
-         ParameterBindings{hint}"
+        "system connector '{connector}' ({kind}) of system '{system}' feeds {feeds} but has \
+         no value: give it one in the system's ParameterBindings{hint}"
     )]
     Unbound {
         /// The connector's name.
         connector: String,
         /// Its kind (`input` or `parameter`).
-        kind: String,
+        kind: ConnectorKind,
         /// The system's name.
         system: String,
-        /// The component variable it feeds, `component.variable`.
-        target: String,
-        /// The connection, as `from -> to`.
-        connection: String,
+        /// The component variable it feeds and by which connection:
+        /// `component.variable by connection from -> to`.
+        feeds: String,
         /// For an input connector, how to give it values over time instead; else empty.
         hint: &'static str,
     },

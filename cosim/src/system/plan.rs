@@ -879,13 +879,12 @@ impl<'s> Builder<'s> {
                 };
                 return Err(SystemError::Unbound {
                     connector: value.connector.name.clone(),
-                    kind: value.connector.kind.to_string(),
+                    kind: value.connector.kind,
                     system: system.name.clone(),
-                    target: format!(
-                        "{}.{}",
-                        system.components[value.component].name, value.variable
+                    feeds: format!(
+                        "{}.{} by connection {}",
+                        system.components[value.component].name, value.variable, value.connection
                     ),
-                    connection: value.connection.clone(),
                     hint: or_input,
                 });
             };
