@@ -4,6 +4,9 @@
 //! before each step and held over it, outputs recorded at start and after every step. When
 //! stop − start is not a whole number of steps, the last step is shortened to end at stop if
 //! the slave can vary its step size, and the simulation ends at the last full step otherwise.
+//! Unlike FMPy, which compares communication points to within 1e-9 of |t| (and so ends a
+//! simulation from t = 1e9 to 1e9 + 1 at its first point), points count as equal only within
+//! a billionth of the step and the rounding of t.
 
 use super::error::MasterError;
 use super::input::InputTable;
@@ -12,8 +15,7 @@ use crate::importer::{Fmu, ValueType};
 use controller::MAX_STEPS;
 use model_description::Causality;
 
-/// Relative tolerance below which two communication points count as equal (FMPy's
-/// `isclose`).
+/// The fraction of a step within which two communication points count as equal.
 const CLOSE: f64 = 1e-9;
 
 /// Time span and communication step of a simulation.
@@ -83,6 +85,13 @@ impl SimulationSpec {
                  from start to stop",
             );
         }
+        if self.stop - self.step == self.stop {
+            return bad(
+                "step",
+                self.step,
+                "is below the resolution of the time near the stop time",
+            );
+        }
         Ok(())
     }
 }
@@ -105,9 +114,11 @@ pub fn recorded_outputs(fmu: &Fmu) -> Vec<String> {
         .collect()
 }
 
-/// FMPy's `isclose`: equal to within a relative 1e-9 (absolute 1e-9 near zero).
-fn is_close(a: f64, b: f64) -> bool {
-    (a - b).abs() <= CLOSE * a.abs().max(b.abs()).max(1.0)
+/// Whether communication points `a` and `b` count as the same with communication step `step`:
+/// within [`CLOSE`] of a step, or within the rounding of t = start + n h (a few units in the
+/// last place of t).
+fn same_point(a: f64, b: f64, step: f64) -> bool {
+    (a - b).abs() <= CLOSE * step + 4.0 * f64::EPSILON * a.abs().max(b.abs())
 }
 
 /// Simulates `slave` (already initialized at `spec.start`) and returns the rows
@@ -150,9 +161,9 @@ pub fn simulate<S: Slave + ?Sized>(
     apply(slave, t, 0)?;
     record(slave, t, 0)?;
     let mut k = 0usize;
-    while !(t > spec.stop || is_close(t, spec.stop)) {
+    while !(t > spec.stop || same_point(t, spec.stop, spec.step)) {
         let mut next = spec.start + (k + 1) as f64 * spec.step;
-        if next > spec.stop && !is_close(next, spec.stop) {
+        if next > spec.stop && !same_point(next, spec.stop, spec.step) {
             if spec.variable_step {
                 next = spec.stop;
             } else {
@@ -244,6 +255,34 @@ mod tests {
     }
 
     #[test]
+    fn a_late_start_runs_every_step_to_the_stop_time() {
+        // FMPy's closeness (1e-9 of |t|) would end this at its first point: at t = 1e9 it
+        // is a whole second.
+        for (start, steps) in [(1e9, 1000), (1e7, 1000), (-1e9, 1000), (1e12, 10)] {
+            let mut slave = Integrator::default();
+            let s = SimulationSpec {
+                start,
+                stop: start + 1.0,
+                step: 1.0 / steps as f64,
+                variable_step: false,
+            };
+            let rows = simulate(&mut slave, None, &s).unwrap();
+            assert_eq!(rows.len(), steps + 1, "start {start}");
+            let last = rows.last().unwrap()[0];
+            // t = start + n h, rounded to the resolution of t.
+            assert!(
+                (last - (start + 1.0)).abs() <= 4.0 * f64::EPSILON * last.abs(),
+                "{last}"
+            );
+            let covered: f64 = slave.steps.iter().map(|&(_, h)| h).sum();
+            assert!(
+                (covered - 1.0).abs() < 1e-3,
+                "start {start}: {covered} s stepped"
+            );
+        }
+    }
+
+    #[test]
     fn bad_settings_are_named() {
         let mut slave = Integrator::default();
         for (s, want) in [
@@ -252,6 +291,15 @@ mod tests {
             (spec(1.0, f64::NAN, true), "step = NaN"),
             (spec(0.0, 0.1, true), "stop = 0"),
             (spec(1.0, 1e-300, true), "step = 1e-300"),
+            (
+                SimulationSpec {
+                    start: 1e17,
+                    stop: 1e17 + 1e3,
+                    step: 1e-3,
+                    variable_step: true,
+                },
+                "below the resolution of the time",
+            ),
         ] {
             let err = simulate(&mut slave, None, &s).unwrap_err().to_string();
             assert!(err.contains(want), "{err}");
