@@ -188,58 +188,66 @@ fn damaged_serialized_states_are_rejected_with_a_reason() {
 /// that `solver.max_step` became 2.9e-276 s, checksum recomputed. The state is valid, but a
 /// 0.1 ms step from it forced internal steps so small that `fmi2DoStep` did not return for
 /// minutes. The same edit is made here directly (the fuzz input's byte offsets move with the
-/// state's layout). The plant now gives up after a bounded number of internal steps with
-/// fmi2Error, and the instance still works after a reset.
+/// state's layout). The plant now refuses a step below its smallest internal step at once,
+/// and gives up after a bounded number of internal steps above it (max_step = 1e-10 s would
+/// need a million for 0.1 ms), with fmi2Error both times; the instance still works after a
+/// reset.
 #[test]
 fn a_restored_state_that_forces_endless_internal_steps_fails_the_step() {
-    let source = Inst::new("fuzz reference");
-    source.initialize();
-    for k in 0..50 {
-        assert_eq!(source.do_step(f64::from(k) * 1e-3, 1e-3), OK);
-    }
-    let (_, state) = source.get_state();
-    let (_, mut bytes) = source.serialize(state);
-    // The parameter record: value reference u32, tag 1 (Real), value f64.
-    let (vr, _) = plant_fmu::fmi::variables::by_name("solver.max_step").unwrap();
-    let mut record = vr.to_le_bytes().to_vec();
-    record.push(1);
-    record.extend(PlantConfig::default().solver.max_step.to_le_bytes());
-    let at = bytes
-        .windows(record.len())
-        .position(|w| w == record)
-        .expect("solver.max_step in the serialized state")
-        + 5;
-    bytes[at..at + 8].copy_from_slice(&2.9e-276_f64.to_le_bytes());
-    reseal(&mut bytes);
+    for (max_step, reason) in [
+        (2.9e-276_f64, "step size underflow (2.9e-276 s)"),
+        (1e-10, "more than 100000 internal steps"),
+    ] {
+        let source = Inst::new("fuzz reference");
+        source.initialize();
+        for k in 0..50 {
+            assert_eq!(source.do_step(f64::from(k) * 1e-3, 1e-3), OK);
+        }
+        let (_, state) = source.get_state();
+        let (_, mut bytes) = source.serialize(state);
+        // The parameter record: value reference u32, tag 1 (Real), value f64.
+        let (vr, _) = plant_fmu::fmi::variables::by_name("solver.max_step").unwrap();
+        let mut record = vr.to_le_bytes().to_vec();
+        record.push(1);
+        record.extend(PlantConfig::default().solver.max_step.to_le_bytes());
+        let at = bytes
+            .windows(record.len())
+            .position(|w| w == record)
+            .expect("solver.max_step in the serialized state")
+            + 5;
+        bytes[at..at + 8].copy_from_slice(&max_step.to_le_bytes());
+        reseal(&mut bytes);
 
-    let inst = Inst::new("fuzz timeout");
-    let (status, mut restored) = inst.deserialize(&bytes);
-    assert_eq!(status, OK, "{:?}", inst.take_errors());
-    assert_eq!(inst.set_state(restored), OK);
-    assert_eq!(inst.free_state(&mut restored), OK);
-    let mut time = f64::NAN;
-    // SAFETY: a live instance and a pointer to a local.
-    let status = unsafe {
-        (api().get_real_status.unwrap())(
-            inst.c,
-            fmi_sys::fmi2::fmi2StatusKind_fmi2LastSuccessfulTime,
-            &mut time,
-        )
-    };
-    assert_eq!(status, OK);
-    let started = std::time::Instant::now();
-    assert_eq!(inst.do_step(time, 1e-4), ERROR);
-    let errors = inst.take_errors();
-    assert!(
-        errors
-            .iter()
-            .any(|e| e.contains("more than 100000 internal steps")),
-        "{errors:?}"
-    );
-    assert!(started.elapsed().as_secs() < 30, "{:?}", started.elapsed());
-    assert_eq!(inst.reset(), OK);
-    inst.initialize();
-    assert_eq!(inst.do_step(0.0, 1e-3), OK);
+        let inst = Inst::new("fuzz timeout");
+        let (status, mut restored) = inst.deserialize(&bytes);
+        assert_eq!(status, OK, "{:?}", inst.take_errors());
+        assert_eq!(inst.set_state(restored), OK);
+        assert_eq!(inst.free_state(&mut restored), OK);
+        let mut time = f64::NAN;
+        // SAFETY: a live instance and a pointer to a local.
+        let status = unsafe {
+            (api().get_real_status.unwrap())(
+                inst.c,
+                fmi_sys::fmi2::fmi2StatusKind_fmi2LastSuccessfulTime,
+                &mut time,
+            )
+        };
+        assert_eq!(status, OK);
+        let started = std::time::Instant::now();
+        assert_eq!(inst.do_step(time, 1e-4), ERROR);
+        let errors = inst.take_errors();
+        let setting = format!("solver.max_step = {max_step:e} s");
+        assert!(
+            errors
+                .iter()
+                .any(|e| e.contains(reason) && e.contains(&setting)),
+            "{errors:?}"
+        );
+        assert!(started.elapsed().as_secs() < 30, "{:?}", started.elapsed());
+        assert_eq!(inst.reset(), OK);
+        inst.initialize();
+        assert_eq!(inst.do_step(0.0, 1e-3), OK);
+    }
 }
 
 #[test]

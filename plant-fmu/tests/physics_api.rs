@@ -193,6 +193,36 @@ fn bad_step_inputs_leave_the_state_alone() {
     assert!(msg.contains("-1"), "{msg}");
 }
 
+#[test]
+fn a_tolerance_that_cannot_be_met_fails_at_once_naming_the_settings() {
+    // With atol = 1e-300 the first-step estimate overflows to a step of 0 s. That step used
+    // to be accepted (no error over 0 s) a hundred thousand times before the work limit
+    // reported "more than 100000 internal steps". Huge torques did the same.
+    let cases = [
+        (
+            PlantConfig {
+                friction: FrictionModel::None,
+                ..with(PlantConfig::default(), "solver.atol", 1e-300)
+            },
+            [0.0, 0.0],
+            "solver.atol = 1e-300",
+        ),
+        (
+            PlantConfig::default(),
+            [1e300, -1e300],
+            "tau1 = 1e300, tau2 = -1e300",
+        ),
+    ];
+    for (config, tau, names) in cases {
+        let mut plant = Plant::new(config).unwrap();
+        let before = *plant.state();
+        let msg = plant.step(tau, 1e-3).unwrap_err().to_string();
+        assert!(msg.contains("step size underflow (0e0 s)"), "{msg}");
+        assert!(msg.contains(names), "{msg}");
+        assert_eq!(*plant.state(), before);
+    }
+}
+
 /// A run that exercises every mechanism: stick, breakaway, reversals, sticking again.
 fn torque(k: usize) -> [f64; 2] {
     let t = k as f64 * 1e-3;

@@ -135,24 +135,32 @@ fn reaches_end(h_try: f64, remaining: f64) -> bool {
     h_try * (1.0 + 1e-9) >= remaining
 }
 
-/// An error once the steps of this communication interval exceed [`MAX_STEPS`].
-fn check_work(stats: &StepStats, t: f64, h_max: f64) -> Result<(), StepError> {
+/// An error once the steps of this communication interval exceed [`MAX_STEPS`], or when
+/// the step about to be tried, `h_try`, is below [`MIN_STEP`] (a first step estimated from
+/// derivatives too large for the tolerance: it would be accepted without progress).
+fn check_work(stats: &StepStats, t: f64, h_try: f64) -> Result<(), StepError> {
+    if h_try.is_nan() || h_try < MIN_STEP {
+        return Err(underflow(h_try, t));
+    }
     if stats.steps + stats.rejected < MAX_STEPS {
         return Ok(());
     }
     Err(StepError::Solver(format!(
-        "more than {MAX_STEPS} internal steps, {t:e} s into the communication interval \
-         (solver.max_step = {h_max:e} s)"
+        "more than {MAX_STEPS} internal steps, {t:e} s into the communication interval"
     )))
+}
+
+fn underflow(h: f64, t: f64) -> StepError {
+    StepError::Solver(format!(
+        "step size underflow ({h:e} s) {t} s into the communication interval"
+    ))
 }
 
 /// Reduced step size after a rejected step, or an error once it underflows.
 fn reject(h: f64, fac: f64, t: f64) -> Result<f64, StepError> {
     let h_new = h * fac;
     if h_new < MIN_STEP {
-        return Err(StepError::Solver(format!(
-            "step size underflow ({h_new:e} s) {t} s into the communication interval"
-        )));
+        return Err(underflow(h_new, t));
     }
     Ok(h_new)
 }
@@ -224,9 +232,9 @@ fn advance_with<P: PairStep<4>>(
         stats.rhs_evals += n;
         let mut after_reject = false;
         loop {
-            check_work(&stats, t, h_max)?;
             let remaining = h_comm - t;
             let h_try = h_prop.min(h_max);
+            check_work(&stats, t, h_try)?;
             let last = reaches_end(h_try, remaining);
             let h = if last { remaining } else { h_try };
             let mut st = P::step(&mut rhs, &y, &k1, h, tol);
@@ -367,9 +375,9 @@ fn advance_lugre(
     let mut t = 0.0;
     let mut after_reject = false;
     loop {
-        check_work(&stats, t, h_max)?;
         let remaining = h_comm - t;
         let h_try = h_prop.min(h_max);
+        check_work(&stats, t, h_try)?;
         let last = reaches_end(h_try, remaining);
         let h = if last { remaining } else { h_try };
         // A singular iteration matrix (only possible for absurd parameters) counts as a

@@ -166,7 +166,18 @@ impl Plant {
                 });
             }
         }
-        let (next, stats) = integrator::advance(&self.config, &self.state, tau, h)?;
+        let (next, stats) =
+            integrator::advance(&self.config, &self.state, tau, h).map_err(|e| match e {
+                StepError::Solver(problem) => {
+                    let s = &self.config.solver;
+                    StepError::Solver(format!(
+                        "{problem} (solver.rtol = {:e}, solver.atol = {:e}, solver.max_step = \
+                         {:e} s; inputs tau1 = {:e}, tau2 = {:e} N.m)",
+                        s.rtol, s.atol, s.max_step, tau[0], tau[1]
+                    ))
+                }
+                other => other,
+            })?;
         self.state = next;
         Ok(stats)
     }
