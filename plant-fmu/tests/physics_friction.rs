@@ -297,3 +297,63 @@ fn lugre_integrates_stably_and_accurately_at_one_millisecond() {
         );
     }
 }
+
+/// The arm released at rest at q = (-1, 1) with τ = 0 under `friction`: q after each of
+/// `steps` communication steps of 1 ms.
+fn fall(friction: FrictionModel, joint: JointFriction, steps: usize) -> Vec<[f64; 2]> {
+    let mut plant = Plant::new(PlantConfig {
+        friction,
+        joints: [joint; 2],
+        ..PlantConfig::default()
+    })
+    .unwrap();
+    (0..steps)
+        .map(|_| {
+            plant.step([0.0; 2], 1e-3).unwrap();
+            plant.state().q
+        })
+        .collect()
+}
+
+#[test]
+fn a_huge_stribeck_beta_runs_as_its_coulomb_limit() {
+    // As β → ∞ the map becomes Coulomb friction at α0 + α2 in motion, with breakaway at
+    // α0 + α1. The paper's values have α1 = α2, so the limit is Coulomb + viscous with
+    // fc = α0 + α2 and fv = 0. A β of 1e16 overflowed the map's continuation past v = 0 at
+    // the first velocity reversal (t = 0.598 s) and the step failed.
+    let paper = JointFriction::default();
+    assert_eq!(paper.alpha1, paper.alpha2);
+    let stribeck = fall(
+        FrictionModel::Stribeck,
+        JointFriction {
+            beta1: 1e16,
+            beta2: 1e16,
+            ..paper
+        },
+        2000,
+    );
+    let coulomb = fall(
+        FrictionModel::CoulombViscous,
+        JointFriction {
+            fc: paper.alpha0 + paper.alpha2,
+            fv: 0.0,
+            ..paper
+        },
+        2000,
+    );
+    // Both are integrated to rtol 1e-10; the maps differ only for |v| below ~1e-15 rad/s.
+    for (k, (a, b)) in stribeck.iter().zip(&coulomb).enumerate() {
+        for j in 0..2 {
+            assert!(
+                (a[j] - b[j]).abs() < 1e-9,
+                "step {k}, q{}: {} against {}",
+                j + 1,
+                a[j],
+                b[j]
+            );
+        }
+    }
+    // The run passes reversals: the arm swings back at least once on joint 1.
+    let q1: Vec<f64> = stribeck.iter().map(|q| q[0]).collect();
+    assert!(q1.windows(3).any(|w| (w[1] - w[0]) * (w[2] - w[1]) < 0.0));
+}

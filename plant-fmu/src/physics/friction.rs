@@ -9,6 +9,9 @@
 
 use super::config::{FrictionModel, JointFriction};
 
+/// The largest exponent of the Stribeck terms' continuation past v = 0 (e^40 ≈ 2.4e17).
+const CONTINUATION_EXPONENT: f64 = 40.0;
+
 /// Direction of motion of a joint: +1, -1, or 0 (at rest, the `sgn 0 = 0` of the static map).
 pub(crate) type Sign = f64;
 
@@ -70,12 +73,15 @@ impl JointFriction {
                 }
                 let (a0, a1, a2) = self.alphas(s);
                 let w = s * v;
-                let e1 = (-self.beta1 * w).exp();
+                // Past the zero crossing (w < 0) the continuation grows as e^(β|w|); capped,
+                // it stays finite for any β (a β of 1e16 overflowed at the first reversal).
+                // Inside a step that ends at the crossing, β|w| never comes near the cap.
+                let e1 = (-self.beta1 * w).min(CONTINUATION_EXPONENT).exp();
                 // The paper's case has β1 = β2: one exponential serves both terms.
                 let e2 = if self.beta2 == self.beta1 {
                     e1
                 } else {
-                    (-self.beta2 * w).exp()
+                    (-self.beta2 * w).min(CONTINUATION_EXPONENT).exp()
                 };
                 s * (a0 + a1 * e1 + a2 * (1.0 - e2))
             }
