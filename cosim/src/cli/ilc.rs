@@ -242,12 +242,41 @@ fn print_summary(rows: &[SummaryRow], dir: &Path) {
         );
     }
     if let Some(first) = rows.first().filter(|f| f.trial == 1 && last.trial > 1) {
+        let ratio = last.error_l1 / first.error_l1;
         println!(
-            "reduction error_l1({}) / error_l1(1) = {:.3e} (1/{:.0})",
+            "reduction error_l1({}) / error_l1(1) = {ratio:.3e} ({})",
             last.trial,
-            last.error_l1 / first.error_l1,
-            first.error_l1 / last.error_l1
+            ratio_in_words(ratio)
         );
     }
     println!("results in {}", dir.display());
+}
+
+/// `ratio` = error_l1(last) / error_l1(1) as a reader takes it in: `1/N` for a reduction
+/// (N whole from 10 on), `grew ×R` when the error grew.
+fn ratio_in_words(ratio: f64) -> String {
+    if !(ratio.is_finite() && ratio > 0.0) {
+        return format!("{ratio}");
+    }
+    if ratio >= 1.0 {
+        return format!("grew ×{ratio:.3}");
+    }
+    let inverse = 1.0 / ratio;
+    if inverse >= 10.0 {
+        format!("1/{inverse:.0}")
+    } else {
+        format!("1/{inverse:.2}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn ratios_read_as_reductions_or_growth() {
+        assert_eq!(super::ratio_in_words(7.377e-4), "1/1356");
+        assert_eq!(super::ratio_in_words(0.86), "1/1.16");
+        assert_eq!(super::ratio_in_words(1.0), "grew ×1.000");
+        assert_eq!(super::ratio_in_words(3.233), "grew ×3.233");
+        assert_eq!(super::ratio_in_words(0.0), "0");
+    }
 }

@@ -43,7 +43,9 @@
 //!   trades a residual error for robustness against the slow high-frequency growth.
 //! - `--law current-iteration` (memory = applied torque − q̈_d + L(ė + Λe)) learns much faster
 //!   (8.7e-4 at trial 10, 1.6e-4 at 50) but diverges without a filter (1.7e-2 at 100, 1.2e2
-//!   at 200; the FMU's integrator gives up in trial 302). With `--q-filter 50` it reaches
+//!   at 200; the FMU's integrator gives up in trial 269, under torques of about 1e10 N·m, as
+//!   measured in session 8; earlier sessions' plant gave up in trial 302). With
+//!   `--q-filter 50` it reaches
 //!   5.6e-4 and stays there to trial 400; with 20 Hz, 2.1e-3 from trial 10 on.
 //! - `--law d` converges like pd after a slower start (2.6e-3 at 100, 4.3e-5 at 400);
 //!   `--law p` hardly learns (0.106 at 100) and grows again after trial 300.
