@@ -18,7 +18,9 @@ pub struct RunArgs {
     system: PathBuf,
     /// Values of the system's input connectors: CSV with a `time` column and one column per
     /// connector, interpolated as by `cosim simulate --input`, converted from the connector's
-    /// unit and set at each communication point on every component input it is connected to.
+    /// unit and set at each communication point on every component input it is connected to
+    /// (as for `cosim simulate --input`, the row of t_k, k ≥ 1, is recorded before the values
+    /// of t_k are set).
     #[arg(long, value_name = "CSV")]
     input: Option<PathBuf>,
     /// Start time [s] (default: the SSD's DefaultExperiment, else 0).

@@ -21,7 +21,9 @@ pub struct SimulateArgs {
     fmu: PathBuf,
     /// Input signals: CSV with a `time` column and one column per input variable, linearly
     /// interpolated between rows (first/last value held outside; at a repeated time the later
-    /// row applies), applied at each communication point and held over the step.
+    /// row applies), applied at each communication point and held over the step. As in
+    /// FMPy, the row of t_n (n ≥ 1) is recorded at the end of the step, before the inputs of
+    /// t_n are applied: outputs with direct feedthrough show the inputs held over that step.
     #[arg(long, value_name = "CSV")]
     input: Option<PathBuf>,
     /// Set a parameter before initialization (repeatable); enumerations take item names.

@@ -75,7 +75,7 @@ pub struct LawSpec<'a> {
     pub name: &'a str,
     /// The run's controller settings (`settings.law` is meaningless for a user law).
     pub settings: &'a IlcSettings,
-    /// Communication step h [s].
+    /// Communication step h \[s\].
     pub step: f64,
     /// The `--law-param NAME=VALUE` values.
     pub params: &'a BTreeMap<String, f64>,

@@ -1,7 +1,10 @@
 //! Plain simulation of one slave over [start, stop] with a fixed communication step, the
 //! way FMPy's `simulate_fmu` runs a Co-Simulation FMU: communication points
 //! t_n = start + n h (computed by multiplication, not accumulation), inputs applied at t_n
-//! before each step and held over it, outputs recorded at start and after every step. When
+//! before each step and held over it, outputs recorded at start (after the inputs of t_0)
+//! and after every step (before the inputs of the new point: an output with direct
+//! feedthrough, such as TwoLinkArm's friction torques, shows the inputs held over the step
+//! that ended there, as FMPy records it). When
 //! stop − start is not a whole number of steps, the last step is shortened to end at stop if
 //! the slave can vary its step size, and the simulation ends at the last full step otherwise.
 //! Unlike FMPy, which compares communication points to within 1e-9 of |t| (and so ends a

@@ -45,8 +45,12 @@
 //! [`RunOptions::input`] (`cosim run --input CSV`) gives system input connectors values over
 //! time: a `time` column and one column per connector, read and interpolated as
 //! `cosim simulate --input` reads a single FMU's (see [`crate::master::InputTable`]). At each
-//! communication point, before the outputs are read, each value is converted from the
-//! connector's unit and set on every component input the connector is connected to. Each
+//! communication point t_k, before the components step, each value is converted from the
+//! connector's unit and set on every component input the connector is connected to. The row
+//! of t_k (k ≥ 1) is recorded before that, at the end of the previous step, as
+//! [`crate::master::simulate()`] records a single FMU: there, outputs with direct
+//! feedthrough from an external input show the value held over the step that ended at t_k;
+//! row 0 is recorded after the values of t_0 are set. Each
 //! column must name an input connector of the system that drives at least one component input,
 //! all of them Real; anything else is a [`SystemError::ExternalInput`] naming the column and
 //! listing the system's input connectors. Such a connector needs no bound value; one bound all
@@ -77,7 +81,8 @@
 //!   and is an error.
 //!
 //! Outputs are recorded at every t_k after this evaluation (for Gauss-Seidel they include the
-//! effect of the inputs at t_k through direct feedthrough).
+//! effect of the connections' inputs at t_k through direct feedthrough; external inputs are
+//! set later, see above).
 //!
 //! # Component steps
 //!
