@@ -50,23 +50,19 @@ impl SystemSlave {
                 source: Box::new(source),
             }
         };
+        // The references of one variable of component `c`.
+        let one = |c: usize, value_type, variable: &str| {
+            fmus[c].refs(value_type, &[variable]).map_err(import(c))
+        };
         let output_refs = plan
             .outputs
             .iter()
-            .map(|o| {
-                fmus[o.component]
-                    .refs(o.value_type, &[&o.variable])
-                    .map_err(import(o.component))
-            })
+            .map(|o| one(o.component, o.value_type, &o.variable))
             .collect::<Result<Vec<_>, _>>()?;
         let input_refs = plan
             .links
             .iter()
-            .map(|l| {
-                fmus[l.component]
-                    .refs(l.value_type, &[&l.input])
-                    .map_err(import(l.component))
-            })
+            .map(|l| one(l.component, l.value_type, &l.input))
             .collect::<Result<Vec<_>, _>>()?;
         let external_refs = plan
             .inputs
@@ -75,11 +71,7 @@ impl SystemSlave {
                 input
                     .targets
                     .iter()
-                    .map(|t| {
-                        fmus[t.component]
-                            .refs(ValueType::Real, &[&t.variable])
-                            .map_err(import(t.component))
-                    })
+                    .map(|t| one(t.component, ValueType::Real, &t.variable))
                     .collect::<Result<Vec<_>, _>>()
             })
             .collect::<Result<Vec<_>, _>>()?;

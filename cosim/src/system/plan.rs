@@ -19,7 +19,7 @@ use super::units::{conversion, variable_unit, Conversion, UnitRef};
 use crate::importer::{parse_value, Assignment, ValueType};
 use crate::ssp::{
     Component, Connection, Connector, ConnectorKind, ConnectorRef, ConnectorType, ParameterValue,
-    SystemStructure, Unit,
+    System, SystemStructure, Unit,
 };
 
 /// The co-simulation algorithm (see the [module docs](super) for the exact semantics).
@@ -274,6 +274,16 @@ struct SystemValue<'s> {
     /// From the connector's declared unit to the variable's.
     conversion: Option<Conversion>,
     connection: String,
+}
+
+impl SystemValue<'_> {
+    /// `component.variable`, the component variable the value flows into.
+    fn target(&self, system: &System) -> String {
+        format!(
+            "{}.{}",
+            system.components[self.component].name, self.variable
+        )
+    }
 }
 
 struct Builder<'s> {
@@ -756,10 +766,7 @@ impl<'s> Builder<'s> {
             }
             let mut targets = Vec::new();
             for value in self.values.iter().filter(|v| v.connector.name == *name) {
-                let variable = format!(
-                    "{}.{}",
-                    system.components[value.component].name, value.variable
-                );
+                let variable = value.target(system);
                 if value.value_type != ValueType::Real {
                     return Err(problem(
                         name,
@@ -882,8 +889,9 @@ impl<'s> Builder<'s> {
                     kind: value.connector.kind,
                     system: system.name.clone(),
                     feeds: format!(
-                        "{}.{} by connection {}",
-                        system.components[value.component].name, value.variable, value.connection
+                        "{} by connection {}",
+                        value.target(system),
+                        value.connection
                     ),
                     hint: or_input,
                 });
@@ -904,10 +912,7 @@ impl<'s> Builder<'s> {
             };
             let md = self.md(value.component);
             let variable = md.variable(&value.variable).expect("resolved port");
-            let full = format!(
-                "{}.{}",
-                system.components[value.component].name, value.variable
-            );
+            let full = value.target(system);
             let warning = format!(
                 "system connector '{name}' has a value from {source} and is an external input: \
                  the value applies during initialization, the input's from the start time on"
