@@ -163,6 +163,11 @@ fn sweep(cosim: &Path, fmu: &Path, out: &Path, jobs: usize) -> Result<SweepRun> 
 }
 
 /// The median of `values` (not empty).
+/// The ratios `a[i] / b[i]` of measurements taken in pairs.
+fn pair_ratios(a: &[f64], b: &[f64]) -> Vec<f64> {
+    a.iter().zip(b).map(|(x, y)| x / y).collect()
+}
+
 fn median(mut values: Vec<f64>) -> f64 {
     values.sort_by(f64::total_cmp);
     let n = values.len();
@@ -286,14 +291,11 @@ pub fn run(ws: &Workspace, options: Options) -> Result<()> {
     }
     let sets = SWEEP_SETS as f64;
     let (one, all) = (&one[1..], &all[1..]);
-    let t_one = median(one.iter().map(|r| r.seconds).collect());
-    let t_all = median(all.iter().map(|r| r.seconds).collect());
-    let pair_ratios: Vec<f64> = one
-        .iter()
-        .zip(all)
-        .map(|(a, b)| a.seconds / b.seconds)
-        .collect();
-    let r5 = median(pair_ratios.clone());
+    let seconds = |runs: &[SweepRun]| runs.iter().map(|r| r.seconds).collect::<Vec<_>>();
+    let (s_one, s_all) = (seconds(one), seconds(all));
+    let sweep_ratios = pair_ratios(&s_one, &s_all);
+    let (t_one, t_all) = (median(s_one), median(s_all));
+    let r5 = median(sweep_ratios.clone());
     let kb_one = median(one.iter().map(|r| r.peak_kb).collect());
     let kb_all = median(all.iter().map(|r| r.peak_kb).collect());
 
@@ -313,7 +315,7 @@ pub fn run(ws: &Workspace, options: Options) -> Result<()> {
     let pairs = pair_fmu.len();
     let trial_fmu = median(pair_fmu.to_vec()) * 1e-6;
     let trial_lib = median(pair_lib.to_vec()) * 1e-6;
-    let r1 = median(pair_fmu.iter().zip(pair_lib).map(|(f, l)| f / l).collect());
+    let r1 = median(pair_ratios(pair_fmu, pair_lib));
     let (criterion_fmu, criterion_lib) = (
         o.get("ilc_trial.fmu.median_ns")? * 1e-6,
         o.get("ilc_trial.in_process.median_ns")? * 1e-6,
@@ -460,7 +462,7 @@ pub fn run(ws: &Workspace, options: Options) -> Result<()> {
         "  medians of {SWEEP_PAIRS} pairs of runs (1 worker, then {cores}), ratio = median of the \
          pair ratios ({}); peak RSS {:.1} MiB on 1 worker, {:.1} MiB on {cores}: {:.2} MiB per \
          extra worker; results identical",
-        pair_ratios
+        sweep_ratios
             .iter()
             .map(|r| format!("{r:.2}"))
             .collect::<Vec<_>>()
@@ -546,6 +548,7 @@ mod tests {
     fn medians_and_verdicts() {
         assert_eq!(median(vec![3.0, 1.0, 2.0]), 2.0);
         assert_eq!(median(vec![4.0, 1.0, 2.0, 3.0]), 2.5);
+        assert_eq!(pair_ratios(&[2.0, 9.0], &[1.0, 3.0]), [2.0, 3.0]);
         assert_eq!(verdict(1.05, 1.10, true), "met");
         assert_eq!(verdict(1.2, 1.10, true), "MISSED");
         assert_eq!(verdict(60.0, 50.0, false), "met");
