@@ -28,7 +28,7 @@ fn main() {
         script.display()
     );
 
-    let logger = "tests/fmi_support/logger.c";
+    let logger = "tests/plant/fmi_support/logger.c";
     cc::Build::new()
         .file(logger)
         .warnings(true)

@@ -1,57 +1,47 @@
-//! Atomic file writes: write a temporary file in the target's directory, fsync it, rename
-//! it over the target. Readers see either the old or the complete new file, never a part.
-//! What is not a file is not replaced: a symbolic link is followed to the file it names,
-//! and a device, FIFO or socket (`/dev/null`, a named pipe) is written to.
+//! Atomic file writes, and the list of this process's temporary paths, for every crate of
+//! ilcosim that writes results (the controller's trial memory, cosim's results) or unpacks
+//! archives (the FMI importer, the SSP reader). Depends on `std` only.
 //!
-//! Also the list of this process's temporary files and directories ([`list_temporary`]):
-//! the temporary file of each write in progress, and whatever else a caller lists (cosim's
-//! unpacked FMUs), so that a signal handler, which exits without running destructors, can
-//! remove them first ([`remove_temporary`]).
+//! [`write_atomically`] writes a temporary file in the target's directory, fsyncs it and
+//! renames it over the target. Readers see either the old or the complete new file, never a
+//! part. What is not a file is not replaced: a symbolic link is followed to the file it
+//! names, and a device, FIFO or socket (`/dev/null`, a named pipe) is written to.
+//!
+//! [`list_temporary`] lists this process's temporary files and directories: the temporary
+//! file of each write in progress, and whatever else a caller lists (unpacked FMUs), so that
+//! a signal handler, which exits without running destructors, can remove them first
+//! ([`remove_temporary`]).
 
-use crate::error::{ControllerError, Result};
+#![warn(missing_docs)]
+
+mod temporary;
+
+pub use temporary::{is_listed_temporary, list_temporary, remove_temporary, unlist_temporary};
+
+use std::fmt;
 use std::fs::{self, File, OpenOptions};
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
-use std::sync::{Mutex, MutexGuard};
 
-/// The temporary files and directories of this process.
-static TEMPORARY: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
-
-fn temporary() -> MutexGuard<'static, Vec<PathBuf>> {
-    // A panic while the list was locked leaves it usable: it holds only paths.
-    TEMPORARY
-        .lock()
-        .unwrap_or_else(std::sync::PoisonError::into_inner)
+/// Writing a file (atomically) failed.
+#[derive(Debug)]
+pub struct WriteError {
+    /// The file.
+    pub path: PathBuf,
+    /// The underlying I/O error.
+    pub source: io::Error,
 }
 
-/// Lists `path`, a file or directory this process removes when done with it, for
-/// [`remove_temporary`]; [`unlist_temporary`] when it is removed or kept after all.
-pub fn list_temporary(path: &Path) {
-    temporary().push(path.to_owned());
+impl fmt::Display for WriteError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "cannot write {}: {}", self.path.display(), self.source)
+    }
 }
 
-/// Takes `path` off the list of [`list_temporary`].
-pub fn unlist_temporary(path: &Path) {
-    temporary().retain(|p| p != path);
-}
-
-/// Whether `path` is on the list of [`list_temporary`].
-pub fn is_listed_temporary(path: &Path) -> bool {
-    temporary().iter().any(|p| p == path)
-}
-
-/// Removes every listed file and directory (best effort: what cannot be removed stays, as
-/// after SIGKILL), for a signal handler that exits the process next. A write in progress
-/// loses its temporary file and its target keeps what it held; removing the directory of a
-/// loaded library is safe on Unix, where the library stays mapped until the exit.
-pub fn remove_temporary() {
-    for path in temporary().drain(..) {
-        let _ = if path.is_dir() {
-            fs::remove_dir_all(path)
-        } else {
-            fs::remove_file(path)
-        };
+impl std::error::Error for WriteError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        Some(&self.source)
     }
 }
 
@@ -74,8 +64,8 @@ pub fn remove_if_present(path: &Path) -> io::Result<()> {
 pub fn write_atomically(
     path: &Path,
     write: impl FnOnce(&mut dyn Write) -> io::Result<()>,
-) -> Result<()> {
-    let wrap = |source| ControllerError::Write {
+) -> Result<(), WriteError> {
+    let wrap = |source| WriteError {
         path: path.to_owned(),
         source,
     };

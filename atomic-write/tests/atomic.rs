@@ -2,7 +2,7 @@
 //! dangling one gets its file, and a device or FIFO is written to instead of being replaced
 //! by a regular file.
 
-use controller::atomic::write_atomically;
+use atomic_write::write_atomically;
 use std::fs;
 use std::io::{Read, Write};
 use std::os::unix::fs::{symlink, FileTypeExt};

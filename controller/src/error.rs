@@ -162,3 +162,12 @@ pub(crate) fn check_gains(
     }
     Ok(())
 }
+
+impl From<atomic_write::WriteError> for ControllerError {
+    fn from(e: atomic_write::WriteError) -> Self {
+        ControllerError::Write {
+            path: e.path,
+            source: e.source,
+        }
+    }
+}

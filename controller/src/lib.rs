@@ -9,7 +9,6 @@
 
 #![warn(missing_docs)]
 
-pub mod atomic;
 pub mod control;
 pub mod error;
 pub mod grid;

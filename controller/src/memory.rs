@@ -1,10 +1,10 @@
 //! [`TrialMemory`]: the learned feedforward torque per joint on the communication grid, with
 //! its trial count and the settings that produced it, saved and loaded as JSON atomically.
 
-use crate::atomic::write_atomically;
 use crate::error::{ControllerError, Result};
 use crate::grid::GRID_TOLERANCE;
 use crate::record::TrialRecord;
+use atomic_write::write_atomically;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::io::Write;
@@ -199,6 +199,7 @@ impl TrialMemory {
             serde_json::to_writer_pretty(&mut *out, self)?;
             out.write_all(b"\n")
         })
+        .map_err(ControllerError::from)
     }
 
     /// Loads a memory saved by [`TrialMemory::save`]. Errors name the file and say whether it

@@ -1,6 +1,6 @@
-//! FMI 2.0 Co-Simulation importer ([`importer`]), co-simulation master algorithms and ILC
-//! experiments ([`master`]), result writers ([`output`]), parameter sweeps ([`sweep`]), SSP
-//! systems ([`ssp`], [`system`]) and the export of a learned controller as an FMU
+//! Co-simulation master algorithms and ILC experiments ([`master`]) on the FMI 2.0 importer
+//! `fmi-import`, result writers ([`output`]), parameter sweeps ([`sweep`]), SSP systems read by
+//! the `ssp` crate ([`system`]) and the export of a learned controller as an FMU
 //! ([`export`]). The `cosim` binary is the CLI ([`cli`]); a user's own binary can run the
 //! same CLI with further learning laws ([`master::laws`]).
 
@@ -9,9 +9,7 @@ extern crate self as cosim;
 
 pub mod cli;
 pub mod export;
-pub mod importer;
 pub mod master;
 pub mod output;
-pub mod ssp;
 pub mod sweep;
 pub mod system;

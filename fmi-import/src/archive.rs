@@ -51,7 +51,7 @@ const CHUNK: usize = 64 << 10;
 
 /// Unpacks the archive at `path` into a new temporary directory, which is removed when the
 /// returned [`UnpackedDir`] is dropped (also when unpacking fails half-way).
-pub(crate) fn unpack(path: &Path, limits: &ArchiveLimits) -> Result<UnpackedDir> {
+pub fn unpack(path: &Path, limits: &ArchiveLimits) -> Result<UnpackedDir> {
     let io_error = |source| ImportError::Io {
         path: path.to_owned(),
         source,
@@ -174,7 +174,7 @@ fn check_file_type(name: &str, mode: u32) -> Result<()> {
 }
 
 /// The entry's path relative to the extraction directory, or an error if it could leave it.
-pub(crate) fn relative_path(name: &str) -> Result<PathBuf> {
+pub fn relative_path(name: &str) -> Result<PathBuf> {
     let reject = |reason| {
         Err(ImportError::UnsafeEntryName {
             entry: name.to_owned(),
@@ -265,7 +265,7 @@ fn copy_limited(
 
 /// The names of the entries of `dir` (e.g. of an unpacked archive), sorted; empty if it does
 /// not exist. For error messages that say what an archive holds instead.
-pub(crate) fn entry_names(dir: &Path) -> Vec<String> {
+pub fn entry_names(dir: &Path) -> Vec<String> {
     let mut names: Vec<String> = fs::read_dir(dir)
         .map(|entries| {
             entries

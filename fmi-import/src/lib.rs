@@ -2,9 +2,9 @@
 //! safe instance API.
 //!
 //! ```no_run
-//! use cosim::importer::{Fmu, ValueType};
+//! use fmi_import::{Fmu, ValueType};
 //!
-//! # fn main() -> Result<(), cosim::importer::ImportError> {
+//! # fn main() -> Result<(), fmi_import::ImportError> {
 //! let fmu = Fmu::open("target/fmu/TwoLinkArm.fmu")?;
 //! let inputs = fmu.refs(ValueType::Real, &["tau1", "tau2"])?;
 //! let outputs = fmu.refs(ValueType::Real, &["q1", "q2"])?;
@@ -31,7 +31,7 @@
 //!   set/get; [`VariableRefs`] are pre-resolved value references for allocation-free calls.
 //! - The FMU's log messages go to the `log` crate (target [`LOG_TARGET`], message
 //!   `"<instance> [<category>] <status>: <text>"`), to [`Instance::recent_log`] and to an optional
-//!   [`LogHook`]. The variadic message is formatted by a C shim (`cosim/csrc/logger.c`).
+//!   [`LogHook`]. The variadic message is formatted by a C shim (`csrc/logger.c`).
 //! - The shared library stays loaded, and the directory exists, until the last [`Fmu`] clone and
 //!   [`Instance`] are dropped.
 
@@ -47,8 +47,8 @@ mod unpacked;
 mod variables;
 
 pub use archive::ArchiveLimits;
-/// Safe unpacking and entry-name checks, shared with the SSP reader.
-pub(crate) use archive::{
+/// Safe unpacking and entry-name checks, shared with the SSP reader (`ssp`).
+pub use archive::{
     entry_names as archive_entry_names, relative_path as archive_entry_path,
     unpack as unpack_archive,
 };
@@ -61,5 +61,5 @@ pub use state::FmuState;
 pub use status::Status;
 pub use unpacked::UnpackedDir;
 /// Typed parsing of a value for a variable of a model description (used by the system master).
-pub(crate) use variables::parse_value;
+pub use variables::parse_value;
 pub use variables::{Assignment, Value, ValueType, VariableRefs};

@@ -1,10 +1,10 @@
 //! [`UnpackedDir`]: the temporary directory an archive (an FMU or an SSP) was unpacked into.
 //! It is removed when dropped, and listed while it lives
-//! ([`controller::atomic::list_temporary`]) so that a signal handler, which ends the process
+//! ([`atomic_write::list_temporary`]) so that a signal handler, which ends the process
 //! without running destructors, can remove it first
-//! ([`controller::atomic::remove_temporary`]).
+//! ([`atomic_write::remove_temporary`]).
 
-use controller::atomic::{list_temporary, unlist_temporary};
+use atomic_write::{list_temporary, unlist_temporary};
 use std::path::Path;
 use tempfile::TempDir;
 
@@ -37,7 +37,7 @@ impl Drop for UnpackedDir {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use controller::atomic::is_listed_temporary;
+    use atomic_write::is_listed_temporary;
 
     // `remove_temporary` removes the listed paths of every test in the binary, so its tests
     // are processes of their own: `controller/tests/atomic_abandon.rs` and

@@ -384,7 +384,7 @@ pub(crate) fn parse_assignment(
 /// Parses `text` as a value of `variable`: Real and Integer within the variable's (or its
 /// declared type's) min/max, Boolean as `true`/`false`/`1`/`0`, an enumeration item by name or
 /// value, a String as is.
-pub(crate) fn parse_value(
+pub fn parse_value(
     description: &ModelDescription,
     variable: &ScalarVariable,
     text: &str,

@@ -1,4 +1,4 @@
-//! Fuzz target: `cosim::importer::Fmu::open` on arbitrary bytes written to a `.fmu` file.
+//! Fuzz target: `fmi_import::Fmu::open` on arbitrary bytes written to a `.fmu` file.
 //!
 //! Exercises the whole opener: zip parsing, the entry-name, link, size and compression-ratio
 //! checks, extraction into a temporary directory, the version sniffing and parsing of
@@ -7,7 +7,7 @@
 //! scratch directory the importer unpacks into).
 #![no_main]
 
-use cosim::importer::Fmu;
+use fmi_import::Fmu;
 use libfuzzer_sys::fuzz_target;
 use std::path::PathBuf;
 use std::sync::OnceLock;

@@ -1,4 +1,4 @@
-//! Fuzz target: the SSP reader, `cosim::ssp::read`, on arbitrary bytes written to
+//! Fuzz target: the SSP reader, `ssp::read`, on arbitrary bytes written to
 //! `SystemStructure.ssd` (an `.ssp` archive when the bytes are a zip: the reader recognizes
 //! archives by their signature).
 //!
@@ -27,7 +27,7 @@ fn scratch() -> &'static (tempfile::TempDir, PathBuf) {
 fuzz_target!(|data: &[u8]| {
     let (dir, file) = scratch();
     std::fs::write(file, data).expect("write the input file");
-    match cosim::ssp::read(file) {
+    match ssp::read(file) {
         Ok(ssp) => {
             for warning in &ssp.warnings {
                 assert!(!warning.is_empty());

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use model_description::Position;
 
-use crate::importer::ImportError;
+use fmi_import::ImportError;
 
 /// Everything that can go wrong reading an `.ssp` archive, a `.ssd` or a `.ssv` file.
 #[derive(Debug, thiserror::Error)]

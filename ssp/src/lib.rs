@@ -3,8 +3,8 @@
 //! references.
 //!
 //! ```no_run
-//! # fn main() -> Result<(), cosim::ssp::SspError> {
-//! let ssp = cosim::ssp::read("examples/two_arms/SystemStructure.ssd")?;
+//! # fn main() -> Result<(), ssp::SspError> {
+//! let ssp = ssp::read("examples/two_arms/SystemStructure.ssd")?;
 //! for warning in &ssp.warnings {
 //!     eprintln!("warning: {warning}");
 //! }

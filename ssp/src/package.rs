@@ -5,12 +5,12 @@ use std::fs;
 use std::io::Read;
 use std::path::{Path, PathBuf};
 
-use crate::importer::UnpackedDir;
+use fmi_import::UnpackedDir;
 
 use super::error::{Result, SspError};
 use super::model::SystemStructure;
 use super::read::read_ssd;
-use crate::importer::{archive_entry_names, archive_entry_path, unpack_archive, ArchiveLimits};
+use fmi_import::{archive_entry_names, archive_entry_path, unpack_archive, ArchiveLimits};
 
 /// The name of the default SSD at the root of an `.ssp` archive.
 pub const SYSTEM_STRUCTURE: &str = "SystemStructure.ssd";

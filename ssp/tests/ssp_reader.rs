@@ -2,15 +2,14 @@
 //! an `.ssp`, referenced versus inline parameter sets, and the errors of bad files (no FMU
 //! is run: sources only have to exist).
 
-mod system_fixtures;
-
 use std::path::{Path, PathBuf};
 
-use cosim::ssp::{
+use ssp::{
     self, BindingSource, ConnectorKind, ConnectorRef, ConnectorType, ParameterValue, SspError,
     SystemStructure,
 };
-use system_fixtures::*;
+use test_support::ssd::*;
+use test_support::*;
 
 fn example(file: &str) -> Vec<u8> {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))

@@ -36,12 +36,12 @@ mod common;
 
 use common::{fmu_path, out_dir, Figures};
 use controller::{IlcController, IlcSettings, PaperTrajectory, Trajectory};
-use cosim::importer::{Fmu, Instance, ValueType, VariableRefs};
 use cosim::master::{
     arm_experiment, recorded_outputs, simulate, ArmIlcConfig, FmuSlave, Friction, IlcExperiment,
     Restart, SimulationSpec, Slave, SlaveSetup,
 };
 use criterion::{BatchSize, Criterion};
+use fmi_import::{Fmu, Instance, ValueType, VariableRefs};
 use ilcosim_tests::PlantSlave;
 use plant_fmu::physics::{FrictionModel, Plant, PlantConfig};
 use std::convert::Infallible;
@@ -59,7 +59,7 @@ fn paper() -> Arc<dyn Trajectory> {
 
 fn fmu_experiment(fmu: &Fmu) -> IlcExperiment<impl Slave> {
     let config = ArmIlcConfig {
-        friction: Friction::Stribeck,
+        friction: "stribeck".parse::<Friction>().unwrap(),
         parameters: Vec::new(),
         settings: IlcSettings::paper(),
         step: H,

@@ -25,7 +25,7 @@ fn write(out_dir: &Path) -> Result<(), String> {
         .to_xml()
         .map_err(|e| format!("cannot write the model description: {e}"))?;
     let path = out_dir.join("modelDescription.xml");
-    controller::atomic::write_atomically(&path, |out| out.write_all(xml.as_bytes()))
+    atomic_write::write_atomically(&path, |out| out.write_all(xml.as_bytes()))
         .map_err(|e| format!("{}: {e}", path.display()))?;
     println!("{}", path.display());
     Ok(())

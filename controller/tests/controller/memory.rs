@@ -1,6 +1,6 @@
 //! Trial memory: JSON round trip, atomic writes, load errors, settings mismatches.
 
-use controller::atomic::write_atomically;
+use atomic_write::write_atomically;
 use controller::{ControllerError, MemorySettings, TrialMemory};
 use std::collections::BTreeMap;
 use std::fs;
@@ -90,11 +90,13 @@ fn failed_writes_leave_the_old_file_intact_and_no_temporary_file() {
     let before = fs::read(&path).unwrap();
 
     // The writer fails half-way through.
-    let err = write_atomically(&path, |out: &mut dyn Write| {
-        out.write_all(b"{\"format\": \"ilcosim-trial-mem")?;
-        Err(std::io::Error::other("disk full (simulated)"))
-    })
-    .unwrap_err();
+    let err = ControllerError::from(
+        write_atomically(&path, |out: &mut dyn Write| {
+            out.write_all(b"{\"format\": \"ilcosim-trial-mem")?;
+            Err(std::io::Error::other("disk full (simulated)"))
+        })
+        .unwrap_err(),
+    );
     assert!(matches!(err, ControllerError::Write { .. }), "{err:?}");
     assert!(err.to_string().contains("memory.json") && err.to_string().contains("disk full"));
     assert_eq!(fs::read(&path).unwrap(), before);

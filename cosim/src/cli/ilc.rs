@@ -14,12 +14,12 @@ use anyhow::Context;
 use clap::Args;
 use controller::{CsvTrajectory, IlcSettings, PaperTrajectory, Trajectory, TrialMemory};
 use cosim::export::ControllerExport;
-use cosim::importer::Fmu;
 use cosim::master::{
     arm_experiment_with_law, set_law_param, ArmIlcConfig, Friction, LawSpec, Laws, Restart,
     TrialOutcome,
 };
 use cosim::output::{is_sampled_trial, ResultsDir, SummaryRow};
+use fmi_import::Fmu;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::collections::BTreeMap;
 use std::io::IsTerminal;
@@ -140,7 +140,7 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
         params: &law_params,
     })?;
     let config = ArmIlcConfig {
-        friction: args.friction,
+        friction: args.friction.clone(),
         parameters: args.params.clone(),
         settings,
         step: args.step,

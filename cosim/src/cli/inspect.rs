@@ -3,7 +3,7 @@
 
 use anyhow::Context;
 use clap::Args;
-use cosim::importer::Fmu;
+use fmi_import::Fmu;
 use model_description::{
     ModelDescription, ScalarVariable, SimpleTypeKind, StartValue, VariableType,
 };

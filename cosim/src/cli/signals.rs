@@ -1,6 +1,6 @@
 //! SIGINT and SIGTERM. [`install`] (called by [`super::main`]) sets the one handler of the
 //! process. By default a signal ends the command at once with status 130, after removing
-//! what the exit would otherwise leave ([`controller::atomic::remove_temporary`]): the
+//! what the exit would otherwise leave ([`atomic_write::remove_temporary`]): the
 //! unpacked FMUs and SSPs and the temporary files of atomic writes in progress, whose targets
 //! keep their old content. A command that can stop cleanly (`cosim ilc`) asks for [`stop_flag`]: the
 //! first signal then only sets the flag, and a second one exits as above.
@@ -24,7 +24,7 @@ pub fn install() -> anyhow::Result<()> {
                 eprintln!("\nstopping after the current trial (signal again to quit at once)");
             }
             _ => {
-                controller::atomic::remove_temporary();
+                atomic_write::remove_temporary();
                 std::process::exit(130);
             }
         }

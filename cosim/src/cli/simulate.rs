@@ -4,13 +4,13 @@
 
 use super::values::{finite, positive};
 use anyhow::Context;
+use atomic_write::write_atomically;
 use clap::Args;
-use controller::atomic::write_atomically;
-use cosim::importer::Fmu;
 use cosim::master::{
     recorded_outputs, simulate, FmuSlave, InputTable, Restart, SimulationSpec, SlaveSetup,
 };
 use cosim::output::{write_result_csv, FMPY_SIGNIFICANT_DIGITS};
+use fmi_import::Fmu;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 

@@ -5,12 +5,12 @@
 use super::values::{at_least_one, law_param, positive};
 use anyhow::Context;
 use clap::Args;
-use cosim::importer::Fmu;
 use cosim::master::{Friction, Laws};
 use cosim::sweep::{
     merge_shards, prepare_results_dir, run_sweep, worker_count, write_results, Design, Manifest,
     ParamSpec, Shard, SweepPlan, SweepRow, SweepRun, SweepSummary,
 };
+use fmi_import::Fmu;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -118,7 +118,7 @@ pub fn run(args: &SweepArgs, laws: &Laws) -> anyhow::Result<()> {
         None => Design::Grid,
     };
     let run = SweepRun {
-        friction: args.friction,
+        friction: args.friction.clone(),
         law: args.law.clone(),
         law_params: args.law_params.iter().cloned().collect(),
         trials: args.trials,

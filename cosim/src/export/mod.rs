@@ -33,8 +33,8 @@
 //! completed (the last row of `summary.csv`); a run that completes no trial (e.g. resumed
 //! with `--trials` already reached) exports nothing and is an error.
 
-use crate::importer::PLATFORM;
 use controller::{CsvTrajectory, PaperTrajectory, Trajectory, TrialMemory};
+use fmi_import::PLATFORM;
 use model_description::{DefaultExperiment, ModelDescription, VariableType};
 use std::io::{Cursor, Read, Write};
 use std::path::{Path, PathBuf};
@@ -216,12 +216,12 @@ impl ControllerExport {
     /// Writes the template with `memory` and its start values to the target, atomically.
     pub fn write(&self, memory: &TrialMemory) -> Result<(), ExportError> {
         let bytes = self.archive_with(memory)?;
-        controller::atomic::write_atomically(&self.target, |out| out.write_all(&bytes)).map_err(
-            |e| ExportError::Target {
+        atomic_write::write_atomically(&self.target, |out| out.write_all(&bytes)).map_err(|e| {
+            ExportError::Target {
                 path: self.target.clone(),
                 reason: e.to_string(),
-            },
-        )
+            }
+        })
     }
 
     /// The model description with the start values of `memory`.

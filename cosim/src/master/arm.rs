@@ -10,74 +10,92 @@
 use super::error::MasterError;
 use super::fmu_slave::{FmuSlave, Restart, SlaveSetup};
 use super::ilc::IlcExperiment;
-use crate::importer::{Assignment, Fmu, ImportError, Value};
 use controller::{IlcController, IlcSettings, LearningLaw, Trajectory, TrialMemory};
+use fmi_import::{Assignment, Fmu, ImportError, Value};
+use model_description::VariableType;
 use std::fmt;
 use std::str::FromStr;
 use std::sync::Arc;
 
-/// The friction model of the TwoLinkArm plant (parameter `friction_model`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Friction {
-    /// No friction.
-    None,
-    /// Coulomb plus viscous friction, the paper's case 1.
-    CoulombViscous,
-    /// The paper's five-parameter Stribeck map, eq. (1), case 2.
-    Stribeck,
-    /// LuGre dynamic friction.
-    LuGre,
+/// The name of the plant's friction selector, an enumeration parameter.
+pub const FRICTION_PARAMETER: &str = "friction_model";
+
+/// A friction model of the plant: an item of the enumeration type of the FMU's
+/// [`FRICTION_PARAMETER`]. The FMU's model description is the one list of the choices
+/// ([`Friction::choices`]); a name is checked against it when the experiment is built, and
+/// an unknown one is an error that lists the FMU's items.
+///
+/// On the command line an item is written with `-` for `_` (`coulomb-viscous` for the item
+/// `coulomb_viscous`); either spelling is accepted.
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub struct Friction {
+    item: String,
 }
 
 impl Friction {
-    /// All models, in the order of [`Friction::name`]s `none`, `coulomb-viscous`,
-    /// `stribeck`, `lugre`.
-    pub const ALL: [Friction; 4] = [
-        Self::None,
-        Self::CoulombViscous,
-        Self::Stribeck,
-        Self::LuGre,
-    ];
-
     /// The command-line name (`coulomb-viscous`, ...).
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::None => "none",
-            Self::CoulombViscous => "coulomb-viscous",
-            Self::Stribeck => "stribeck",
-            Self::LuGre => "lugre",
-        }
+    pub fn name(&self) -> String {
+        self.item.replace('_', "-")
     }
 
-    /// The enumeration item of `friction_model` in the FMU (`coulomb_viscous`, ...).
-    pub fn item(self) -> &'static str {
-        match self {
-            Self::None => "none",
-            Self::CoulombViscous => "coulomb_viscous",
-            Self::Stribeck => "stribeck",
-            Self::LuGre => "lugre",
-        }
+    /// The enumeration item of [`FRICTION_PARAMETER`] in the FMU (`coulomb_viscous`, ...).
+    pub fn item(&self) -> &str {
+        &self.item
+    }
+
+    /// The friction models `fmu` offers: the items of its [`FRICTION_PARAMETER`]'s
+    /// enumeration type, in the order of the model description.
+    pub fn choices(fmu: &Fmu) -> Result<Vec<Friction>, ImportError> {
+        let description = fmu.model_description();
+        let variable = description.variable(FRICTION_PARAMETER).ok_or_else(|| {
+            ImportError::UnknownVariable {
+                model: description.model_name.clone(),
+                name: FRICTION_PARAMETER.to_owned(),
+            }
+        })?;
+        let items = match &variable.ty {
+            VariableType::Enumeration(e) => description.enumeration_type(&e.declared_type),
+            _ => None,
+        };
+        Ok(items
+            .map(|items| {
+                items
+                    .items
+                    .iter()
+                    .map(|item| Friction {
+                        item: item.name.clone(),
+                    })
+                    .collect()
+            })
+            .unwrap_or_default())
     }
 }
 
 impl fmt::Display for Friction {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
+        f.write_str(&self.name())
     }
 }
 
 impl FromStr for Friction {
     type Err = String;
 
-    /// Parses a [`Friction::name`].
+    /// Takes a [`Friction::name`] or [`Friction::item`]; whether the FMU has it is checked
+    /// when the experiment is built.
     fn from_str(s: &str) -> Result<Self, String> {
-        Self::ALL
-            .into_iter()
-            .find(|f| f.name() == s)
-            .ok_or_else(|| {
-                let known: Vec<_> = Self::ALL.iter().map(|f| f.name()).collect();
-                format!("unknown friction model `{s}` (known: {})", known.join(", "))
-            })
+        if s.is_empty()
+            || !s
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
+        {
+            return Err(format!(
+                "`{s}` is not a friction model name (letters, digits, '-' and '_'; \
+                 `cosim inspect FMU` lists the FMU's {FRICTION_PARAMETER} items)"
+            ));
+        }
+        Ok(Friction {
+            item: s.replace('-', "_"),
+        })
     }
 }
 
@@ -108,7 +126,7 @@ pub fn arm_parameters(
     let (mut q, mut dq, mut ddq) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     trajectory.eval(0.0, &mut q, &mut dq, &mut ddq);
     let mut assignments =
-        vec![fmu.parse_assignment(&format!("friction_model={}", config.friction.item()))?];
+        vec![fmu.parse_assignment(&format!("{FRICTION_PARAMETER}={}", config.friction.item()))?];
     for j in 0..n {
         for (name, value) in [
             (format!("q{}_0", j + 1), q[j]),
@@ -145,7 +163,7 @@ pub fn settings_with_run(fmu: &Fmu, config: &ArmIlcConfig) -> Result<IlcSettings
     let mut settings = config.settings.clone();
     let extra = &mut settings.extra;
     extra.insert("model".into(), fmu.model_description().model_name.clone());
-    extra.insert("friction".into(), config.friction.name().into());
+    extra.insert("friction".into(), config.friction.name());
     for text in &config.parameters {
         let a = fmu.parse_assignment(text)?;
         extra.insert(format!("param.{}", a.name), a.value.to_string());
@@ -199,15 +217,17 @@ mod tests {
     use super::*;
 
     #[test]
-    fn friction_names_round_trip_and_unknown_names_list_the_known() {
-        for f in Friction::ALL {
-            assert_eq!(f.name().parse::<Friction>().unwrap(), f);
-        }
-        let err = "coulomb".parse::<Friction>().unwrap_err();
-        assert!(
-            err.contains("`coulomb`") && err.contains("coulomb-viscous, stribeck"),
-            "{err}"
+    fn friction_names_map_dashes_to_the_items_underscores_and_refuse_other_characters() {
+        let f: Friction = "coulomb-viscous".parse().unwrap();
+        assert_eq!(
+            (f.item(), f.name().as_str()),
+            ("coulomb_viscous", "coulomb-viscous")
         );
+        assert_eq!("coulomb_viscous".parse::<Friction>().unwrap(), f);
+        for bad in ["", "stribeck=1", "lu gre"] {
+            let err = bad.parse::<Friction>().unwrap_err();
+            assert!(err.contains("friction_model items"), "{err}");
+        }
     }
 
     #[test]

@@ -23,7 +23,7 @@ pub enum MasterError {
     },
     /// Opening, setting up or initializing the FMU failed.
     #[error(transparent)]
-    Fmu(#[from] crate::importer::ImportError),
+    Fmu(#[from] fmi_import::ImportError),
     /// The controller, learning law or trial memory rejected something.
     #[error(transparent)]
     Controller(#[from] controller::ControllerError),

@@ -2,7 +2,7 @@
 //! parameters applied before initialization, and two ways back to the initial state.
 
 use super::slave::{Slave, SlaveError};
-use crate::importer::{Assignment, Fmu, FmuState, ImportError, Instance, ValueType, VariableRefs};
+use fmi_import::{Assignment, Fmu, FmuState, ImportError, Instance, ValueType, VariableRefs};
 use model_description::Causality;
 use std::fmt;
 use std::str::FromStr;

@@ -12,7 +12,9 @@ pub mod laws;
 pub mod simulate;
 mod slave;
 
-pub use arm::{arm_experiment, arm_experiment_with_law, ArmIlcConfig, Friction};
+pub use arm::{
+    arm_experiment, arm_experiment_with_law, ArmIlcConfig, Friction, FRICTION_PARAMETER,
+};
 pub use error::MasterError;
 pub use fmu_slave::{FmuSlave, Restart, SlaveSetup};
 pub use ilc::{IlcExperiment, RunSummary, TrialOutcome};

@@ -14,8 +14,8 @@
 use super::error::MasterError;
 use super::input::InputTable;
 use super::slave::Slave;
-use crate::importer::{Fmu, ValueType};
 use controller::MAX_STEPS;
+use fmi_import::{Fmu, ValueType};
 use model_description::Causality;
 
 /// The fraction of a step within which two communication points count as equal.

@@ -17,7 +17,7 @@
 use super::plots::{plot_error_vs_trial, plot_trial_samples, TrialSignal};
 use super::summary::{read_summary, write_summary, SummaryError, SummaryRow};
 use super::trial_csv::{read_trial_series, write_trial_csv, Measured};
-use controller::atomic::{remove_if_present, write_atomically};
+use atomic_write::{remove_if_present, write_atomically};
 use controller::{ControllerError, TrialMemory, TrialRecord};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -46,9 +46,12 @@ pub enum ResultsError {
         /// Completed trials in the memory.
         trials: u64,
     },
-    /// Writing a file failed.
+    /// Saving the trial memory failed.
     #[error(transparent)]
-    Write(#[from] ControllerError),
+    Memory(#[from] ControllerError),
+    /// Writing a results file failed.
+    #[error(transparent)]
+    Write(#[from] atomic_write::WriteError),
 }
 
 /// True for the trials whose samples are written to `trials/`: 1, 2, 5, 10, 20, 50, 100,

@@ -4,7 +4,7 @@
 use super::design::{set_count, Design, SweptParam};
 use super::shard::Shard;
 use super::spec::SweepError;
-use controller::atomic::write_atomically;
+use atomic_write::write_atomically;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};

@@ -38,7 +38,7 @@
 //!
 //! # Running
 //!
-//! [`run_sweep`] opens nothing itself: one [`Fmu`](crate::importer::Fmu) is shared by all
+//! [`run_sweep`] opens nothing itself: one [`Fmu`](fmi_import::Fmu) is shared by all
 //! workers and every set gets its own fresh instance (`set<i>`) for all its trials, which is
 //! dropped when the set is done, so at most `jobs` instances live at once. The workers are
 //! `jobs` threads, but never more than the sets to run ([`worker_count`]): `--jobs 64` on a

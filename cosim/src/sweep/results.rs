@@ -6,7 +6,7 @@ use super::outcome::SweepRow;
 use super::plot::plot_sweep;
 use super::spec::SweepError;
 use super::table::{read_sweep_csv, write_sweep_csv, SWEEP_CSV};
-use controller::atomic::remove_if_present;
+use atomic_write::remove_if_present;
 use std::path::Path;
 
 /// File name of the plot in a results directory.

@@ -6,12 +6,12 @@ use super::outcome::SetOutcome;
 use super::shard::Shard;
 use super::spec::{ParamSpec, SweepError};
 use super::target::Target;
-use crate::importer::Fmu;
 use crate::master::{
     arm_experiment_with_law, law_params, set_law_param, ArmIlcConfig, Friction, LawSpec, Laws,
     Restart,
 };
 use controller::{grid_steps, IlcSettings, PaperTrajectory, Trajectory};
+use fmi_import::Fmu;
 use rayon::prelude::*;
 use std::collections::BTreeMap;
 use std::convert::Infallible;
@@ -94,7 +94,7 @@ impl SweepPlan {
         let spec = SweepSpec {
             model: description.model_name.clone(),
             guid: description.guid.clone(),
-            friction: run.friction.name().into(),
+            friction: run.friction.name(),
             law: run.law.clone(),
             law_params: run.law_params.clone(),
             trajectory: trajectory.id(),
@@ -144,7 +144,7 @@ impl SweepPlan {
             target.apply(value, &mut settings, &mut parameters);
         }
         ArmIlcConfig {
-            friction: self.run.friction,
+            friction: self.run.friction.clone(),
             parameters,
             settings,
             step: self.run.step,

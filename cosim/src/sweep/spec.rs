@@ -38,10 +38,10 @@ pub enum SweepError {
     Merge(String),
     /// Opening or checking the FMU failed.
     #[error(transparent)]
-    Fmu(#[from] crate::importer::ImportError),
+    Fmu(#[from] fmi_import::ImportError),
     /// Writing a results file failed.
     #[error(transparent)]
-    Write(#[from] controller::ControllerError),
+    Write(#[from] atomic_write::WriteError),
 }
 
 /// The values of a swept parameter, as written after `NAME=`.

@@ -16,7 +16,7 @@ use super::manifest::{Manifest, SWEEP_JSON};
 use super::outcome::SweepRow;
 use super::spec::SweepError;
 use crate::output::number::push_exact;
-use controller::atomic::write_atomically;
+use atomic_write::write_atomically;
 use std::path::Path;
 
 /// File name of the table in a results directory.

@@ -2,10 +2,10 @@
 //! the `ilc.` namespace, or a parameter of the learning law in the `law.` namespace
 //! ([`Target`]).
 
-use crate::importer::Fmu;
 use crate::master::arm::arm_signals;
 use crate::master::{law_params, set_law_param, LAW_PARAM_PREFIX};
 use controller::IlcSettings;
+use fmi_import::Fmu;
 use model_description::Causality;
 
 /// The prefix of controller parameters.

@@ -3,9 +3,9 @@
 
 use std::path::PathBuf;
 
-use crate::importer::ImportError;
 use crate::master::MasterError;
-use crate::ssp::{ConnectorKind, SspError};
+use fmi_import::ImportError;
+use ssp::{ConnectorKind, SspError};
 
 /// Everything that can go wrong between reading an SSP and the last communication point.
 #[derive(Debug, thiserror::Error)]

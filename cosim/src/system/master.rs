@@ -3,8 +3,8 @@
 //! components, so that [`crate::master::simulate()`] runs it on the same communication grid,
 //! with the same input CSV, as a single FMU.
 
-use crate::importer::{Fmu, ImportError, Instance, Value, ValueType, VariableRefs};
 use crate::master::{Slave, SlaveError};
+use fmi_import::{Fmu, ImportError, Instance, Value, ValueType, VariableRefs};
 
 use super::error::SystemError;
 use super::plan::{Algorithm, Node, SystemPlan};

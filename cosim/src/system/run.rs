@@ -3,9 +3,9 @@
 use std::collections::HashMap;
 use std::path::Path;
 
-use crate::importer::Fmu;
 use crate::master::{simulate, InputTable, SimulationSpec};
-use crate::ssp;
+use fmi_import::Fmu;
+use ssp;
 
 use super::error::SystemError;
 use super::master::SystemSlave;
@@ -124,7 +124,7 @@ pub fn run(path: impl AsRef<Path>, options: &RunOptions) -> Result<SystemRun, Sy
     let mut warnings = ssp.warnings.clone();
     warnings.extend(plan.warnings.iter().cloned());
     for o in 0..plan.outputs.len() {
-        if plan.outputs[o].value_type == crate::importer::ValueType::String {
+        if plan.outputs[o].value_type == fmi_import::ValueType::String {
             warnings.push(format!(
                 "output {} is a String and is not recorded",
                 plan.output_name(o)

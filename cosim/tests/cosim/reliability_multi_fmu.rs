@@ -9,11 +9,10 @@
 //! Needs TwoLinkArm.fmu (`ILCOSIM_FMU` or `target/fmu/TwoLinkArm.fmu`); skipped with a printed
 //! reason without it.
 
-mod importer_fixtures;
-
-use cosim::importer::{Fmu, Instance};
-use importer_fixtures::{stub_fmu, two_link_arm};
+use fmi_import::{Fmu, Instance};
 use std::path::{Path, PathBuf};
+use test_support::stub::stub_fmu;
+use test_support::two_link_arm;
 
 const H: f64 = 1e-3;
 /// Steps run before the handles are dropped, and again after each drop.

@@ -7,11 +7,9 @@
 //! Needs TwoLinkArm.fmu (`ILCOSIM_FMU` or `target/fmu/TwoLinkArm.fmu`); skipped with a printed
 //! reason without it.
 
-mod importer_fixtures;
-
-use cosim::importer::{Fmu, Instance, ValueType, VariableRefs};
-use importer_fixtures::two_link_arm;
+use fmi_import::{Fmu, Instance, ValueType, VariableRefs};
 use std::sync::Barrier;
+use test_support::two_link_arm;
 
 const INSTANCES: usize = 16;
 /// 250 communication steps of 1 ms: long enough for stick-slip transitions at the joints.

@@ -7,11 +7,11 @@
 //! `target/fmu/TwoLinkArm.fmu`); each test is skipped with a printed reason without it.
 
 use controller::{IlcSettings, LearningLaw, PaperTrajectory, Trajectory, TrialMemory, TrialRecord};
-use cosim::importer::Fmu;
 use cosim::master::{arm_experiment, ArmIlcConfig, Friction, LawError, Laws, Restart};
 use cosim::sweep::{
     run_sweep, Design, ParamSpec, SetOutcome, Shard, SweepPlan, SweepRow, SweepRun,
 };
+use fmi_import::Fmu;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
@@ -36,7 +36,7 @@ fn fmu(test: &str) -> Option<Fmu> {
 
 fn run(trials: u64) -> SweepRun {
     SweepRun {
-        friction: Friction::Stribeck,
+        friction: "stribeck".parse::<Friction>().unwrap(),
         law: "pd".into(),
         law_params: Default::default(),
         trials,
@@ -124,7 +124,7 @@ fn every_set_equals_the_experiment_set_up_by_hand() {
         settings.learning_gain = vec![v[2], v[2]];
         settings.kp[0] = v[3];
         let config = ArmIlcConfig {
-            friction: Friction::Stribeck,
+            friction: "stribeck".parse::<Friction>().unwrap(),
             parameters: vec![
                 format!("joint1.alpha0={}", v[0]),
                 format!("joint2.beta1={}", v[1]),

@@ -2,10 +2,10 @@
 //! systems of "Box" components (a model description with every kind of variable the checks
 //! distinguish; see `system_fixtures`). No FMU binary is needed.
 
-mod system_fixtures;
+use crate::system_fixtures;
 
-use cosim::importer::{Assignment, Value};
 use cosim::system::{Algorithm, Conversion, ExternalInput, InputTarget, Node, SystemError};
+use fmi_import::{Assignment, Value};
 use system_fixtures::*;
 
 /// Two Box components A and B with all connectors, and `connections`.

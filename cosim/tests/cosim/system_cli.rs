@@ -1,7 +1,7 @@
 //! `cosim run` as a user runs it: the CSV it writes equals the library's result, warnings go
 //! to standard error, and a bad system is an error naming the problem (exit status 1).
 
-mod system_fixtures;
+use crate::system_fixtures;
 
 use std::process::Command;
 

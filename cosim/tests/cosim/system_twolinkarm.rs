@@ -11,15 +11,15 @@
 //! friction holds it and τ_f is the holding torque, opposite to the applied torque — an output
 //! with true direct feedthrough, which is what makes Jacobi and Gauss-Seidel differ for C.
 
-mod system_fixtures;
+use crate::system_fixtures;
 
 use std::path::Path;
 
-use cosim::importer::{Fmu, Instance, ValueType, VariableRefs};
 use cosim::master::{
     recorded_outputs, simulate, FmuSlave, InputTable, Restart, SimulationSpec, SlaveSetup,
 };
 use cosim::system::{run, Algorithm, RunOptions, SystemError, SystemRun};
+use fmi_import::{Fmu, Instance, ValueType, VariableRefs};
 use system_fixtures::*;
 
 const H: f64 = 1e-3;
@@ -493,7 +493,7 @@ fn the_system_slave_restarts_to_its_initial_state() {
     };
     let bytes = std::fs::read(&fmu_path).unwrap();
     let dir = SystemDir::new(&chain(""), &[("resources/TwoLinkArm.fmu", &bytes)]);
-    let ssp = cosim::ssp::read(dir.ssd()).unwrap();
+    let ssp = ssp::read(dir.ssd()).unwrap();
     let fmu = Fmu::open(&ssp.structure.system.components[0].path).unwrap();
     let fmus = vec![fmu.clone(), fmu.clone(), fmu];
     let descriptions: Vec<_> = fmus.iter().map(Fmu::model_description).collect();

@@ -1,9 +1,8 @@
 //! Bad `.fmu` archives (issue 7's catalogue): each is rejected with an error naming the problem.
 
-mod importer_fixtures;
-
-use cosim::importer::{ArchiveLimits, Fmu, ImportError};
-use importer_fixtures::*;
+use fmi_import::{ArchiveLimits, Fmu, ImportError};
+use test_support::stub::*;
+use test_support::*;
 
 fn open_err(path: &std::path::Path) -> ImportError {
     Fmu::open(path).expect_err("the FMU must be rejected")

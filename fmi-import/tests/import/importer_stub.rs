@@ -1,20 +1,19 @@
-//! The importer's instance API against the Stub FMU (`importer_fixtures/stub_fmu.c`, compiled at
+//! The importer's instance API against the Stub FMU (`test-support/csrc/stub_fmu.c`, compiled at
 //! test time): missing symbols, GUID mismatch, logging, Pending/Discard/Error handling, type and
 //! causality checks, FMU states, threads and lifetime.
 //!
 //! The stub integrates dx/dt = k·u exactly for inputs held over a step, so after n steps of h
 //! with constant u, x = k·u·n·h.
 
-mod importer_fixtures;
-
 use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
-use cosim::importer::{
+use fmi_import::{
     Fmu, ImportError, InstanceOptions, InstanceState, LogMessage, Status, Value, ValueType,
     FMI2_CS_FUNCTIONS,
 };
-use importer_fixtures::*;
+use test_support::stub::*;
+use test_support::*;
 
 fn open_stub() -> (tempfile::TempDir, Fmu) {
     let dir = tempfile::tempdir().unwrap();
@@ -23,7 +22,7 @@ fn open_stub() -> (tempfile::TempDir, Fmu) {
 }
 
 /// An initialized instance with `mode` and `k`, u = 0.5.
-fn initialized(fmu: &Fmu, name: &str, mode: &str, k: f64) -> cosim::importer::Instance {
+fn initialized(fmu: &Fmu, name: &str, mode: &str, k: f64) -> fmi_import::Instance {
     let mut instance = fmu.instantiate(name, false).unwrap();
     instance.set_parameter_str(&format!("mode={mode}")).unwrap();
     instance.set_real("k", k).unwrap();
@@ -457,7 +456,7 @@ fn an_fmi_error_names_the_function_and_the_fmus_message() {
 fn fmu_states_round_trip_and_are_freed() {
     let (_dir, fmu) = open_stub();
     let mut a = initialized(&fmu, "a", "normal", 1.0);
-    let step = |i: &mut cosim::importer::Instance, from: usize, n: usize| {
+    let step = |i: &mut fmi_import::Instance, from: usize, n: usize| {
         for k in from..from + n {
             i.do_step(k as f64 * 0.01, 0.01, false).unwrap();
         }
@@ -549,7 +548,7 @@ impl log::Log for Capture {
     }
 
     fn log(&self, record: &log::Record) {
-        if record.target() == cosim::importer::LOG_TARGET {
+        if record.target() == fmi_import::LOG_TARGET {
             let line = record.args().to_string();
             self.0.lock().unwrap().push((record.level(), line));
         }

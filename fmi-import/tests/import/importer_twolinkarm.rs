@@ -6,11 +6,9 @@
 //! y = l1 sin q1 + l2 sin(q1 + q2)). Without friction, E = T + V must stay constant under zero
 //! torque and grow by exactly τ·Δq under constant torque τ (the work of a constant torque).
 
-mod importer_fixtures;
-
-use cosim::importer::{Fmu, ImportError, Instance, InstanceState, ValueType, VariableRefs};
-use importer_fixtures::*;
+use fmi_import::{Fmu, ImportError, Instance, InstanceState, ValueType, VariableRefs};
 use model_description::Causality;
+use test_support::*;
 
 /// Communication step and step count: 1000 × 1 ms.
 const H: f64 = 1e-3;
@@ -122,7 +120,7 @@ fn the_plant_fmu_is_inspected_with_its_variables() {
     let friction = fmu
         .parse_assignment("friction_model=coulomb_viscous")
         .unwrap();
-    assert_eq!(friction.value, cosim::importer::Value::Integer(2));
+    assert_eq!(friction.value, fmi_import::Value::Integer(2));
     assert_mentions(
         &fmu.parse_assignment("friction_model=dry").unwrap_err(),
         &["'dry'", "none=1, coulomb_viscous=2, stribeck=3, lugre=4"],

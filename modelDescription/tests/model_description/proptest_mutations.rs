@@ -2,7 +2,7 @@
 //! inserting markup) never crashes the reader, and every rejection names a position or a
 //! variable/element — the reader's checks, not an anonymous deserializer failure.
 
-mod common;
+use crate::common;
 
 use model_description::{Error, ModelDescription};
 use proptest::prelude::*;

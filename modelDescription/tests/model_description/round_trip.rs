@@ -1,7 +1,7 @@
 //! Build → write → read gives back the same description, and the written XML follows the
 //! XSD's element order and omits absent optional elements.
 
-mod common;
+use crate::common;
 
 use model_description::*;
 

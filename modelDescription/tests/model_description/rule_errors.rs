@@ -1,7 +1,7 @@
 //! FMI 2.0 rule violations in an otherwise valid description: each error names the
 //! variable (name and 1-based index) or the element, and states the rule.
 
-mod common;
+use crate::common;
 
 use model_description::*;
 

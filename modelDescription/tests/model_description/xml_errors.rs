@@ -2,7 +2,7 @@
 //! column) and the element, attribute or variable at fault. Expected lines are found by
 //! searching the test input, independently of the parser's position bookkeeping.
 
-mod common;
+use crate::common;
 
 use model_description::{Error, ModelDescription};
 

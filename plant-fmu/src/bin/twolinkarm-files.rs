@@ -11,7 +11,7 @@ use plant_fmu::fmi::{description, documentation};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::{SystemTime, UNIX_EPOCH};
-use std::{env, fs, io};
+use std::{env, fs};
 
 fn main() -> ExitCode {
     let args: Vec<String> = env::args().skip(1).collect();
@@ -87,22 +87,12 @@ fn utc_date_time(seconds: u64) -> Result<DateTime, String> {
     .map_err(|e| e.to_string())
 }
 
-/// Writes `bytes` to `path` through a temporary file in the same directory and a rename.
+/// Writes `bytes` to `path` atomically, creating its directory first.
 fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), String> {
-    let fail = |what: &str, e: io::Error| format!("cannot {what} {}: {e}", path.display());
     let dir = path.parent().unwrap_or(Path::new("."));
-    fs::create_dir_all(dir).map_err(|e| fail("create the directory of", e))?;
-    let file_name = path.file_name().map(|n| n.to_string_lossy().into_owned());
-    let tmp = dir.join(format!(
-        ".{}.tmp{}",
-        file_name.unwrap_or_default(),
-        std::process::id()
-    ));
-    fs::write(&tmp, bytes).map_err(|e| fail("write a temporary file for", e))?;
-    fs::rename(&tmp, path).map_err(|e| {
-        let _ = fs::remove_file(&tmp);
-        fail("rename the temporary file to", e)
-    })
+    fs::create_dir_all(dir)
+        .map_err(|e| format!("cannot create the directory of {}: {e}", path.display()))?;
+    atomic_write::write_atomically(path, |out| out.write_all(bytes)).map_err(|e| e.to_string())
 }
 
 #[cfg(test)]

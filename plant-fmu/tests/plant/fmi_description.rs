@@ -1,7 +1,7 @@
 //! modelDescription.xml and documentation/index.html as generated from the variable table,
 //! and the `twolinkarm-files` tool that writes them.
 
-mod fmi_support;
+use crate::fmi_support;
 
 use model_description::{Causality, ModelDescription, StartValue, Variability, VariableKind};
 use plant_fmu::fmi::description::{guid, model_description};

@@ -1,7 +1,7 @@
 //! Bad arguments through the C ABI: each returns fmi2Error (or NULL from fmi2Instantiate) and
 //! logs a message that names the problem.
 
-mod fmi_support;
+use crate::fmi_support;
 
 use fmi_support::{api, guid, try_instantiate, vr, Inst, ERROR, OK};
 use fmi_sys::fmi2::*;

@@ -1,7 +1,7 @@
 //! The shared library exports exactly the 34 functions of the FMI 2.0 Co-Simulation
 //! interface and needs nothing beyond the C runtime.
 
-mod fmi_support;
+use crate::fmi_support;
 
 use fmi_support::{api, library_path};
 use std::collections::BTreeSet;

@@ -2,7 +2,7 @@
 //! simulation bit for bit; damaged serialized states are rejected with a reason; reset;
 //! independence of instances (interleaved and in parallel threads).
 
-mod fmi_support;
+use crate::fmi_support;
 
 use fmi_support::{api, Inst, ERROR, OK, OUTPUTS};
 use plant_fmu::physics::{Plant, PlantConfig};

@@ -1,7 +1,7 @@
 //! Outputs through the C ABI equal the plant library's outputs for the same inputs and
 //! parameters, bit for bit, and the parameters set through the FMU reach the plant.
 
-mod fmi_support;
+use crate::fmi_support;
 
 use fmi_support::{Inst, OK, OUTPUTS};
 use plant_fmu::physics::{FrictionModel, Outputs, Plant, PlantConfig, Stiction};

@@ -6,7 +6,7 @@
 //! fmi2SetDebugLogging selected), nothing crashes, and a fresh instance afterwards behaves
 //! normally.
 
-mod fmi_support;
+use crate::fmi_support;
 
 use fmi_support::{api, vr, Inst, DISCARD, ERROR, FATAL, OK, OUTPUTS};
 use fmi_sys::fmi2::*;

@@ -2,7 +2,7 @@
 //! state. Calls the standard forbids return fmi2Error, are logged naming the function and
 //! the state, and put the instance into the error state; allowed calls succeed.
 
-mod fmi_support;
+use crate::fmi_support;
 
 use fmi_support::{api, guid, vr, Inst, DISCARD, ERROR, OK};
 use fmi_sys::fmi2::*;

@@ -10,9 +10,9 @@ use controller::{
     CsvTrajectory, IlcController, IlcSettings, PaperTrajectory, Trajectory, TrialMemory,
 };
 use cosim::export::ControllerExport;
-use cosim::importer::{Fmu, ValueType};
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation as _, Common as _};
+use fmi_import::{Fmu, ValueType};
 use ilcosim_tests::controller_fmu_or_skip;
 use std::path::Path;
 use std::sync::Arc;

@@ -4,7 +4,6 @@
 //! importer give bit-identical outputs and torques. Needs `ILCOSIM_FMU`.
 
 use controller::{IlcController, IlcSettings, PaperTrajectory, Trajectory};
-use cosim::importer::{Fmu, Value};
 use cosim::master::arm::{arm_parameters, arm_signals, settings_with_run};
 use cosim::master::{
     arm_experiment, ArmIlcConfig, Friction, IlcExperiment, Restart, Slave, SlaveError,
@@ -12,6 +11,7 @@ use cosim::master::{
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation as _, Common as _, FmuState, InstanceCS};
 use fmi::traits::FmiStatus as _;
+use fmi_import::{Fmu, Value};
 use ilcosim_tests::fmu_or_skip;
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
@@ -96,7 +96,7 @@ fn run<S: Slave>(mut experiment: IlcExperiment<S>) -> Vec<u64> {
 fn compare(path: &Path, friction: Friction) {
     let fmu = Fmu::open(path).unwrap();
     let config = ArmIlcConfig {
-        friction,
+        friction: friction.clone(),
         parameters: Vec::new(),
         settings: IlcSettings::paper(),
         step: 1e-3,
@@ -120,6 +120,6 @@ fn fmi_crate_and_cosim_importer_agree_bitwise_over_ilc_trials() {
     else {
         return;
     };
-    compare(&path, Friction::CoulombViscous);
-    compare(&path, Friction::Stribeck);
+    compare(&path, "coulomb-viscous".parse::<Friction>().unwrap());
+    compare(&path, "stribeck".parse::<Friction>().unwrap());
 }

@@ -5,8 +5,8 @@
 //! initialize again) give bit-identical trials; their costs are printed.
 
 use controller::{IlcController, IlcSettings, PaperTrajectory, Trajectory};
-use cosim::importer::Fmu;
 use cosim::master::{arm_experiment, ArmIlcConfig, Friction, IlcExperiment, Restart, Slave};
+use fmi_import::Fmu;
 use ilcosim_tests::{fmu_or_skip, paper_plant, PlantSlave};
 use plant_fmu::physics::FrictionModel;
 use std::sync::atomic::AtomicBool;
@@ -51,10 +51,16 @@ fn fmu_and_plant_library_give_identical_trials() {
     };
     let fmu = Fmu::open(&path).unwrap();
     for (friction, model) in [
-        (Friction::CoulombViscous, FrictionModel::CoulombViscous),
-        (Friction::Stribeck, FrictionModel::Stribeck),
+        (
+            "coulomb-viscous".parse::<Friction>().unwrap(),
+            FrictionModel::CoulombViscous,
+        ),
+        (
+            "stribeck".parse::<Friction>().unwrap(),
+            FrictionModel::Stribeck,
+        ),
     ] {
-        let cfg = config(friction, Restart::RestoreState);
+        let cfg = config(friction.clone(), Restart::RestoreState);
         let through_fmu =
             trials_of(arm_experiment(&fmu, "plant", trajectory(), &cfg, None).unwrap());
         let controller = IlcController::new(trajectory(), &cfg.settings, cfg.step).unwrap();
@@ -81,7 +87,7 @@ fn restore_and_reset_restart_identically_and_are_timed() {
     let fmu = Fmu::open(&path).unwrap();
     let mut results = Vec::new();
     for restart in [Restart::RestoreState, Restart::ResetAndInitialize] {
-        let cfg = config(Friction::Stribeck, restart);
+        let cfg = config("stribeck".parse::<Friction>().unwrap(), restart);
         let mut experiment = arm_experiment(&fmu, "plant", trajectory(), &cfg, None).unwrap();
         let rounds = 2000;
         let started = Instant::now();

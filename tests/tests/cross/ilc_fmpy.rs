@@ -6,8 +6,8 @@
 //! reset, error measure or update). Needs `ILCOSIM_PYTHON` and `ILCOSIM_FMU`.
 
 use controller::{IlcSettings, PaperTrajectory};
-use cosim::importer::Fmu;
 use cosim::master::{arm_experiment, ArmIlcConfig, Friction, Restart};
+use fmi_import::Fmu;
 use ilcosim_tests::{fmu_or_skip, python_or_skip, workspace_root};
 use std::path::Path;
 use std::process::Command;
@@ -37,7 +37,7 @@ fn cosim_errors(fmu: &Path, friction: Friction) -> Vec<f64> {
     errors
 }
 
-fn fmpy_errors(python: &Path, fmu: &Path, friction: Friction) -> Vec<f64> {
+fn fmpy_errors(python: &Path, fmu: &Path, friction: &Friction) -> Vec<f64> {
     let script = workspace_root().join("tests/python/ilc_fmpy.py");
     let out = Command::new(python)
         .arg(&script)
@@ -70,9 +70,12 @@ fn fmpy_ilc_loop_reproduces_cosim_error_l1_per_trial() {
     let (Some(python), Some(fmu)) = (python_or_skip(test), fmu_or_skip(test)) else {
         return;
     };
-    for friction in [Friction::CoulombViscous, Friction::Stribeck] {
-        let ours = cosim_errors(&fmu, friction);
-        let theirs = fmpy_errors(&python, &fmu, friction);
+    for friction in [
+        "coulomb-viscous".parse::<Friction>().unwrap(),
+        "stribeck".parse::<Friction>().unwrap(),
+    ] {
+        let ours = cosim_errors(&fmu, friction.clone());
+        let theirs = fmpy_errors(&python, &fmu, &friction);
         assert_eq!(
             theirs.len(),
             TRIALS as usize,

@@ -1,7 +1,7 @@
 //! Support for the FMI tests: loads the built `libplant_fmu.so` through the C ABI with
 //! libloading, and wraps instances with a logger that records every message.
 //!
-//! The logger is the C function `fmi_test_logger` (tests/fmi_support/logger.c, linked into
+//! The logger is the C function `fmi_test_logger` (tests/plant/fmi_support/logger.c, linked into
 //! the integration tests by build.rs): it formats the variadic message with `vsnprintf`, as
 //! an importer does, and hands it to the [`Sink`] that the instance's `componentEnvironment`
 //! points to, so every instance has its own log.

@@ -1,0 +1,16 @@
+//! cosim's integration tests, one binary: the CLI, ILC experiments, systems, sweeps, reliability.
+
+mod cli_bad_input;
+mod cli_commands;
+mod cli_errors;
+mod ilc_loop;
+mod ilc_resume;
+mod reliability_kill;
+mod reliability_multi_fmu;
+mod reliability_threads;
+mod sweep_cli;
+mod sweep_runs;
+mod system_checks;
+mod system_cli;
+mod system_fixtures;
+mod system_twolinkarm;
