@@ -230,3 +230,56 @@ pub fn model_structure<P, O>(table: &'static Table<P, O>) -> ModelStructure {
     }
     structure
 }
+
+/// What sets one table-driven model's description apart: everything else
+/// ([`table_description`]) is the same for every model of the framework.
+pub struct DescriptionSpec<'a, P: 'static, O: 'static> {
+    /// `modelIdentifier` and model name.
+    pub model_identifier: &'a str,
+    /// The model's `description`.
+    pub description: &'a str,
+    /// The crate that builds the model, for `generationTool` (e.g. `plant-fmu`).
+    pub crate_name: &'a str,
+    /// The crate's version (`version`, and in `generationTool`).
+    pub version: &'a str,
+    /// The crate's license.
+    pub license: &'a str,
+    /// The `CoSimulation` element; its `modelIdentifier` is set from `model_identifier`.
+    pub co_simulation: model_description::CoSimulation,
+    /// The units of the table.
+    pub units: &'a [&'a UnitSpec],
+    /// The variable table.
+    pub table: &'static Table<P, O>,
+    /// The parameters whose values are the start values.
+    pub defaults: &'a P,
+    /// The model's own log categories (after the standard ones).
+    pub log_categories: &'static [LogCategory],
+    /// The default experiment.
+    pub default_experiment: model_description::DefaultExperiment,
+}
+
+/// The undated model description of `spec` with GUID `guid` (use [`GUID_PLACEHOLDER`] to
+/// compute the GUID with [`GuidCell`]).
+pub fn table_description<P: 'static, O: 'static>(
+    spec: &DescriptionSpec<'_, P, O>,
+    guid: &str,
+) -> ModelDescription {
+    ModelDescription {
+        description: Some(spec.description.to_owned()),
+        version: Some(spec.version.to_owned()),
+        license: Some(spec.license.to_owned()),
+        generation_tool: Some(format!("{} {}", spec.crate_name, spec.version)),
+        variable_naming_convention: model_description::VariableNamingConvention::Structured,
+        co_simulation: Some(model_description::CoSimulation {
+            model_identifier: spec.model_identifier.to_owned(),
+            ..spec.co_simulation.clone()
+        }),
+        unit_definitions: unit_definitions(spec.units),
+        type_definitions: type_definitions(spec.table),
+        log_categories: log_categories(spec.log_categories),
+        default_experiment: Some(spec.default_experiment.clone()),
+        model_variables: model_variables(spec.table, spec.defaults),
+        model_structure: model_structure(spec.table),
+        ..ModelDescription::new(spec.model_identifier, guid)
+    }
+}

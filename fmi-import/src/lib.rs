@@ -56,6 +56,7 @@ pub use error::{ImportError, Result};
 pub use fmu::Fmu;
 pub use instance::{Instance, InstanceOptions, InstanceState, StatusKind};
 pub use library::{FMI2_CS_FUNCTIONS, PLATFORM};
+pub mod raw;
 pub use logger::{LogHook, LogMessage, LOG_TARGET, RECENT_LOG_CAPACITY};
 pub use state::FmuState;
 pub use status::Status;

@@ -24,7 +24,8 @@ pub const PLATFORM: (&str, &str) = ("linux32", "so");
 pub const PLATFORM: (&str, &str) = ("darwin64", "dylib");
 
 /// Strips the `Option` from fmi-sys's `fmi2…TYPE` typedefs (`Option<unsafe extern "C" fn …>`).
-pub(crate) trait FunctionPointer {
+pub trait FunctionPointer {
+    /// The function pointer itself.
     type Pointer: Copy;
 }
 
@@ -34,11 +35,13 @@ impl<F: Copy> FunctionPointer for Option<F> {
 
 macro_rules! function_table {
     ($($field:ident: $typedef:ident = $symbol:literal,)+) => {
-        /// The resolved FMI 2.0 CS functions of one shared library.
-        pub(crate) struct Functions {
+        /// The resolved FMI 2.0 CS functions of one shared library. Calling them is unsafe:
+        /// the caller keeps to FMI 2.0's rules (arguments, call order), which
+        /// [`Instance`](crate::Instance) checks for its callers.
+        pub struct Functions {
             $(
                 #[doc = concat!("`", $symbol, "`")]
-                pub(crate) $field: <fmi2::$typedef as FunctionPointer>::Pointer,
+                pub $field: <fmi2::$typedef as FunctionPointer>::Pointer,
             )+
         }
 
@@ -107,7 +110,7 @@ function_table! {
 
 /// A loaded FMU library with its function table. Dropping it unloads the library, so it is kept
 /// (behind the FMU's `Arc`) until the last instance is gone.
-pub(crate) struct Library {
+pub struct Library {
     /// The resolved functions; valid as long as `_library` is loaded.
     pub(crate) functions: Functions,
     _library: RawLibrary,
@@ -116,7 +119,9 @@ pub(crate) struct Library {
 impl Library {
     /// Loads `file` (shown in errors as `shown`, its path inside the archive), resolves all
     /// functions and checks `fmi2GetVersion` and `fmi2GetTypesPlatform`.
-    pub(crate) fn load(file: &Path, shown: &str) -> Result<Self> {
+    ///
+    /// Loading runs the library's initialisers: the library is trusted to that extent.
+    pub fn load(file: &Path, shown: &str) -> Result<Self> {
         // SAFETY: loading runs the library's initialisers; an FMU is trusted to that extent.
         // RTLD_NOW reports unresolved dependencies now instead of crashing at a later call.
         let library =
@@ -140,6 +145,11 @@ impl Library {
             shown,
         )?;
         Ok(loaded)
+    }
+
+    /// The resolved functions, valid while `self` lives.
+    pub fn functions(&self) -> &Functions {
+        &self.functions
     }
 
     fn check_identity(

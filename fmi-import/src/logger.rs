@@ -143,6 +143,51 @@ impl LogContext {
     }
 }
 
+/// The importer's logger for a caller that calls an FMU's C functions itself (the C-ABI
+/// tests of an FMU): messages are formatted by the same C shim as an [`Instance`]'s and all
+/// of them are kept, in order.
+///
+/// [`Instance`]: crate::Instance
+pub struct CallbackLog {
+    registration: Registration,
+    messages: Arc<Mutex<Vec<LogMessage>>>,
+}
+
+impl CallbackLog {
+    /// A log for the instance `instance` (the name used when the FMU passes none).
+    pub fn new(instance: &str) -> Self {
+        let messages = Arc::new(Mutex::new(Vec::new()));
+        let kept = Arc::clone(&messages);
+        let hook: LogHook = Arc::new(move |m: &LogMessage| lock(&kept).push(m.clone()));
+        Self {
+            registration: LogContext::register(instance, Some(hook)),
+            messages,
+        }
+    }
+
+    /// The callbacks for `fmi2Instantiate`: this log's logger and `componentEnvironment`,
+    /// no memory functions, no `stepFinished`. The log must outlive the instance.
+    pub fn callbacks(&self) -> fmi_sys::fmi2::fmi2CallbackFunctions {
+        fmi_sys::fmi2::fmi2CallbackFunctions {
+            logger: callback(),
+            allocateMemory: None,
+            freeMemory: None,
+            stepFinished: None,
+            componentEnvironment: self.registration.environment(),
+        }
+    }
+
+    /// Everything logged so far.
+    pub fn messages(&self) -> Vec<LogMessage> {
+        lock(&self.messages).clone()
+    }
+
+    /// Removes and returns everything logged so far.
+    pub fn take(&self) -> Vec<LogMessage> {
+        std::mem::take(&mut *lock(&self.messages))
+    }
+}
+
 /// Locks a mutex, recovering the data if a panic poisoned it (the data stays consistent).
 fn lock<T>(mutex: &Mutex<T>) -> MutexGuard<'_, T> {
     mutex

@@ -40,6 +40,19 @@ impl Status {
         }
     }
 
+    /// The `fmi2Status` code.
+    pub fn raw(self) -> fmi2::fmi2Status {
+        match self {
+            Status::Ok => fmi2::fmi2Status_fmi2OK,
+            Status::Warning => fmi2::fmi2Status_fmi2Warning,
+            Status::Discard => fmi2::fmi2Status_fmi2Discard,
+            Status::Error => fmi2::fmi2Status_fmi2Error,
+            Status::Fatal => fmi2::fmi2Status_fmi2Fatal,
+            Status::Pending => fmi2::fmi2Status_fmi2Pending,
+            Status::Unknown(code) => code,
+        }
+    }
+
     /// True for `fmi2Error`, `fmi2Fatal` and codes outside the standard: the call failed.
     pub fn is_failure(self) -> bool {
         matches!(self, Status::Error | Status::Fatal | Status::Unknown(_))

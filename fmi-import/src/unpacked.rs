@@ -40,8 +40,8 @@ mod tests {
     use atomic_write::is_listed_temporary;
 
     // `remove_temporary` removes the listed paths of every test in the binary, so its tests
-    // are processes of their own: `controller/tests/atomic_abandon.rs` and
-    // `cosim/tests/ilc_resume.rs` (a signal to `cosim simulate`).
+    // are processes of their own: `atomic-write/src/temporary.rs` and
+    // `cosim/tests/cosim/ilc_resume.rs` (a signal to `cosim simulate`).
     #[test]
     fn live_directories_are_listed_until_dropped() {
         let dir = UnpackedDir::new(tempfile::tempdir().unwrap());

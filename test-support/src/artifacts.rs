@@ -27,3 +27,44 @@ pub fn two_link_arm(test: &str) -> Option<PathBuf> {
         None
     }
 }
+
+/// The FMU given by `ILCOSIM_FMU`, or `None` after printing why `test` is skipped.
+pub fn fmu_or_skip(test: &str) -> Option<PathBuf> {
+    env_path_or_skip(
+        "ILCOSIM_FMU",
+        test,
+        "the packaged TwoLinkArm.fmu (cargo xtask fmu)",
+    )
+}
+
+/// The controller FMU given by `ILCOSIM_CONTROLLER_FMU`, or `None` after printing why `test`
+/// is skipped.
+pub fn controller_fmu_or_skip(test: &str) -> Option<PathBuf> {
+    env_path_or_skip(
+        "ILCOSIM_CONTROLLER_FMU",
+        test,
+        "the packaged IlcController.fmu (cargo xtask fmu)",
+    )
+}
+
+/// The Python interpreter given by `ILCOSIM_PYTHON` (a venv with FMPy), or `None` after
+/// printing why `test` is skipped.
+pub fn python_or_skip(test: &str) -> Option<PathBuf> {
+    env_path_or_skip(
+        "ILCOSIM_PYTHON",
+        test,
+        "a Python with FMPy (cargo xtask setup)",
+    )
+}
+
+fn env_path_or_skip(var: &str, test: &str, what: &str) -> Option<PathBuf> {
+    match std::env::var_os(var) {
+        Some(v) if !v.is_empty() => Some(PathBuf::from(v)),
+        _ => {
+            eprintln!(
+                "skipping {test}: {var} is not set (it names {what}; `cargo xtask test` sets it)"
+            );
+            None
+        }
+    }
+}

@@ -4,11 +4,12 @@
 
 pub mod archive;
 pub mod artifacts;
+pub mod c_abi;
 pub mod ssd;
 pub mod stub;
 
 pub use archive::{write_zip, Entry};
-pub use artifacts::{two_link_arm, workspace_root};
+pub use artifacts::{fmu_or_skip, two_link_arm, workspace_root};
 
 /// Asserts that `error`'s message contains every part of `parts`.
 pub fn assert_mentions(error: &impl std::fmt::Display, parts: &[&str]) {

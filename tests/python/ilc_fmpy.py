@@ -2,7 +2,7 @@
 
 Runs TRIALS trials of the PD-type learning law with current-trial PD feedback on
 TwoLinkArm.fmu and prints one line "trial error_l1" per trial, so that a test can compare
-them with `cosim ilc` (tests/tests/ilc_fmpy.rs).
+them with `cosim ilc` (tests/tests/cross/ilc_fmpy.rs).
 
 The loop is the documented one of cosim's ILC master, re-implemented here from the
 definitions (not from cosim's code):

@@ -2,59 +2,14 @@
 //! the environment `cargo xtask test` sets), and the in-process plant as a co-simulation
 //! [`Slave`], so that the master can drive the plant library with and without FMI.
 
-use controller::{PaperTrajectory, Trajectory};
-use cosim::master::{Slave, SlaveError};
+use controller::{IlcController, IlcSettings, PaperTrajectory, Trajectory};
+use cosim::master::{IlcExperiment, Slave, SlaveError};
 use plant_fmu::physics::{FrictionModel, Plant, PlantConfig, Stiction};
-use std::path::PathBuf;
-
-/// The FMU given by `ILCOSIM_FMU`, or `None` after printing why `test` is skipped.
-pub fn fmu_or_skip(test: &str) -> Option<PathBuf> {
-    env_path_or_skip(
-        "ILCOSIM_FMU",
-        test,
-        "the packaged TwoLinkArm.fmu (cargo xtask fmu)",
-    )
-}
-
-/// The controller FMU given by `ILCOSIM_CONTROLLER_FMU`, or `None` after printing why `test`
-/// is skipped.
-pub fn controller_fmu_or_skip(test: &str) -> Option<PathBuf> {
-    env_path_or_skip(
-        "ILCOSIM_CONTROLLER_FMU",
-        test,
-        "the packaged IlcController.fmu (cargo xtask fmu)",
-    )
-}
-
-/// The Python interpreter given by `ILCOSIM_PYTHON` (a venv with FMPy), or `None` after
-/// printing why `test` is skipped.
-pub fn python_or_skip(test: &str) -> Option<PathBuf> {
-    env_path_or_skip(
-        "ILCOSIM_PYTHON",
-        test,
-        "a Python with FMPy (cargo xtask setup)",
-    )
-}
-
-fn env_path_or_skip(var: &str, test: &str, what: &str) -> Option<PathBuf> {
-    match std::env::var_os(var) {
-        Some(v) if !v.is_empty() => Some(PathBuf::from(v)),
-        _ => {
-            eprintln!(
-                "skipping {test}: {var} is not set (it names {what}; `cargo xtask test` sets it)"
-            );
-            None
-        }
-    }
-}
-
-/// The repository root (for scripts under `tests/python`).
-pub fn workspace_root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .expect("tests/ has a parent")
-        .to_owned()
-}
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
+pub use test_support::artifacts::{
+    controller_fmu_or_skip, fmu_or_skip, python_or_skip, workspace_root,
+};
 
 /// The paper's arm with `friction` and stick-slip, starting at the paper's q_d(0),
 /// q̇_d(0) (evaluated from [`PaperTrajectory`], signed zeros included), as `cosim ilc` sets
@@ -126,4 +81,24 @@ impl Slave for PlantSlave {
         self.tau = [0.0; 2];
         Ok(())
     }
+}
+
+/// error_l1 of each of `trials` trials of the paper's experiment (its law, gains and
+/// trajectory, h = 1 ms) on the in-process arm with `friction`.
+pub fn paper_error_l1(friction: FrictionModel, trials: u64) -> Vec<f64> {
+    let slave = PlantSlave::new(paper_plant(friction)).expect("the paper's arm is valid");
+    let controller = IlcController::new(
+        Arc::new(PaperTrajectory::new()),
+        &IlcSettings::paper(),
+        1e-3,
+    )
+    .expect("the paper's settings are valid");
+    let mut experiment = IlcExperiment::new(slave, controller).expect("signals match");
+    let mut errors = Vec::new();
+    let run = experiment.run(trials, &AtomicBool::new(false), |outcome| {
+        errors.push(outcome.metrics.error_l1);
+        Ok::<(), std::io::Error>(())
+    });
+    assert_eq!(run.expect("every trial runs").total, trials);
+    errors
 }

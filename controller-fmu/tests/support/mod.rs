@@ -1,65 +1,25 @@
 //! C-ABI harness: calls the exported functions of the rlib directly (the same code as
-//! IlcController.so), with the variadic C logger of `logger.c` collecting messages.
+//! IlcController.so), with `test_support::c_abi`'s log (the importer's logger) collecting
+//! messages.
 
 use fmi_sys::fmi2::*;
-use std::ffi::{c_char, c_void, CStr, CString};
-use std::sync::Mutex;
+use std::ffi::CString;
 
-extern "C" {
-    fn fmi_test_logger(
-        env: fmi2ComponentEnvironment,
-        instance_name: fmi2String,
-        status: fmi2Status,
-        category: fmi2String,
-        message: fmi2String,
-        ...
-    );
-}
-
-/// fmi2OK.
-pub const OK: fmi2Status = fmi2Status_fmi2OK;
-/// fmi2Error.
-pub const ERROR: fmi2Status = fmi2Status_fmi2Error;
-
-/// What the logger of one instance received; starts with the sink as logger.c expects.
-#[repr(C)]
-pub struct Environment {
-    sink: extern "C" fn(*mut c_void, i32, *const c_char),
-    /// The messages.
-    pub messages: Mutex<Vec<String>>,
-}
-
-extern "C" fn sink(env: *mut c_void, _status: i32, message: *const c_char) {
-    // SAFETY: env is the Environment passed to fmi2Instantiate; message is a C string.
-    let env = unsafe { &*(env as *const Environment) };
-    let text = unsafe { CStr::from_ptr(message) }
-        .to_string_lossy()
-        .into_owned();
-    env.messages.lock().unwrap().push(text);
-}
+pub use test_support::c_abi::{file_uri, Sink, ERROR, OK};
 
 /// An instance with its logger environment.
 pub struct Fmu {
     /// The component.
     pub c: fmi2Component,
-    /// The logger's messages.
-    pub env: Box<Environment>,
+    /// The instance's log.
+    pub env: Box<Sink>,
 }
 
 impl Fmu {
     /// Instantiates with `resources` (a URI) or NULL; `None` if fmi2Instantiate failed.
     pub fn new(resources: Option<&str>) -> Result<Self, Vec<String>> {
-        let env = Box::new(Environment {
-            sink,
-            messages: Mutex::new(Vec::new()),
-        });
-        let functions = fmi2CallbackFunctions {
-            logger: Some(fmi_test_logger),
-            allocateMemory: None,
-            freeMemory: None,
-            stepFinished: None,
-            componentEnvironment: &*env as *const Environment as *mut c_void,
-        };
+        let env = Sink::new();
+        let functions = env.callbacks();
         let guid = CString::new(ilc_controller_fmu::description::guid()).unwrap();
         let uri = resources.map(|r| CString::new(r).unwrap());
         // SAFETY: valid strings and callbacks that outlive the instance.
@@ -69,13 +29,13 @@ impl Fmu {
                 fmi2Type_fmi2CoSimulation,
                 guid.as_ptr(),
                 uri.as_ref().map_or(std::ptr::null(), |u| u.as_ptr()),
-                &functions,
+                &*functions,
                 0,
                 0,
             )
         };
         if c.is_null() {
-            return Err(env.messages.lock().unwrap().clone());
+            return Err(env.messages());
         }
         Ok(Self { c, env })
     }
@@ -158,7 +118,7 @@ impl Fmu {
 
     /// The logged messages so far.
     pub fn messages(&self) -> Vec<String> {
-        self.env.messages.lock().unwrap().clone()
+        self.env.messages()
     }
 }
 
@@ -167,17 +127,4 @@ impl Drop for Fmu {
         // SAFETY: freed once.
         unsafe { ilc_controller_fmu::model::fmi2FreeInstance(self.c) }
     }
-}
-
-/// `file://` URI of `path`, with every byte outside [A-Za-z0-9/._-] percent-encoded.
-pub fn file_uri(path: &std::path::Path) -> String {
-    let mut uri = String::from("file://");
-    for &b in path.to_str().unwrap().as_bytes() {
-        if b.is_ascii_alphanumeric() || b"/._-".contains(&b) {
-            uri.push(b as char);
-        } else {
-            uri.push_str(&format!("%{b:02X}"));
-        }
-    }
-    uri
 }

@@ -10,10 +10,9 @@ use std::str::FromStr;
 /// How [`FmuSlave::restart`](Slave::restart) returns to the state right after
 /// initialization.
 ///
-/// Both give bit-identical trials on TwoLinkArm.fmu (test `tests/tests/fmu_vs_plant.rs`).
-/// Restoring is the faster: measured on the 2-core development machine, 24 µs per restart by
-/// `fmi2SetFMUstate` against 50 µs for `fmi2Reset` plus parameters and initialization
-/// (against about 3 ms for the trial itself), so `cosim ilc` restores by default.
+/// Both give bit-identical trials on TwoLinkArm.fmu (test `tests/tests/cross/fmu_vs_plant.rs`).
+/// Restoring is the faster (figures in `docs/performance.md`), so `cosim ilc` restores by
+/// default.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Restart {
     /// `fmi2SetFMUstate` with a state taken by `fmi2GetFMUstate` right after

@@ -19,36 +19,7 @@
 //! hook persists the trial. A stop request (e.g. SIGINT) is honoured after that hook, so a
 //! trial is either complete and saved or not counted at all.
 //!
-//! # Measured behaviour on TwoLinkArm.fmu
-//!
-//! The paper's experiment (h = 1 ms, stick-slip, Kp = 2 Kv = diag(160, 80), L = 6,
-//! Λ = 7/3), error_l1 at trials 1 / 10 / 50 / 100 / 400:
-//!
-//! | case            | 1      | 10     | 50      | 100     | 400     | 100 : 1 |
-//! |-----------------|--------|--------|---------|---------|---------|---------|
-//! | coulomb-viscous | 0.2621 | 0.1025 | 3.04e-3 | 1.93e-4 | 3.96e-5 | 1/1356  |
-//! | stribeck        | 0.2634 | 0.1017 | 2.99e-3 | 2.01e-4 | 4.21e-5 | 1/1311  |
-//!
-//! (an independent RK4 computation gives ≈ 0.26 and ≈ 2e-4). error_l1 falls monotonically
-//! over the first 100 trials, at about 0.92 per trial as the linearized contraction
-//! 1 − L(jω + Λ)/(Kp − Mω² + jKvω) of joint 1 at 1 Hz predicts, and does not grow through
-//! 400 trials (it levels off near 4e-5; the residual sits in the first 60 ms, where the
-//! one-step delay of the zero-order hold limits what learning can correct). Without a
-//! Q-filter the plain PD law is not robust for ever, the classical ILC behaviour: with
-//! stribeck friction error_max creeps up after trial 300 and error_l1 grows from trial ~450
-//! (7e-5 at 500, 7.6e-4 at 700, 0.22 at 1000).
-//!
-//! - `--q-filter 50` (zero-phase low-pass on the memory update): error_l1 levels off at
-//!   1.1e-3 by trial 100 and stays there to trial 1000; `--q-filter 20`: 4.2e-3. The filter
-//!   trades a residual error for robustness against the slow high-frequency growth.
-//! - `--law current-iteration` (memory = applied torque − q̈_d + L(ė + Λe)) learns much faster
-//!   (8.7e-4 at trial 10, 1.6e-4 at 50) but diverges without a filter (1.7e-2 at 100, 1.2e2
-//!   at 200; the FMU's integrator gives up in trial 269, under torques of about 1e10 N·m, as
-//!   measured in session 8; earlier sessions' plant gave up in trial 302). With
-//!   `--q-filter 50` it reaches
-//!   5.6e-4 and stays there to trial 400; with 20 Hz, 2.1e-3 from trial 10 on.
-//! - `--law d` converges like pd after a slower start (2.6e-3 at 100, 4.3e-5 at 400);
-//!   `--law p` hardly learns (0.106 at 100) and grows again after trial 300.
+//! How the built-in laws behave on TwoLinkArm.fmu, measured, is in `docs/learning.md`.
 
 use super::error::MasterError;
 use super::slave::Slave;

@@ -20,5 +20,5 @@ pub use fmu_slave::{FmuSlave, Restart, SlaveSetup};
 pub use ilc::{IlcExperiment, RunSummary, TrialOutcome};
 pub use input::{InputError, InputTable};
 pub use laws::{law_params, set_law_param, LawError, LawFactory, LawSpec, Laws, LAW_PARAM_PREFIX};
-pub use simulate::{recorded_outputs, simulate, SimulationSpec};
+pub use simulate::{recorded_outputs, simulate, SimulationSpec, MAX_STEPS};
 pub use slave::{Slave, SlaveError};

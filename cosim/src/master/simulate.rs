@@ -14,9 +14,13 @@
 use super::error::MasterError;
 use super::input::InputTable;
 use super::slave::Slave;
-use controller::MAX_STEPS;
 use fmi_import::{Fmu, ValueType};
 use model_description::Causality;
+
+/// The most communication steps a simulation may have. Every step is a row of the result,
+/// which is kept in memory, so a step far too small is refused before the run instead of
+/// running out of memory or time (the controller bounds a trial's grid in the same way).
+pub const MAX_STEPS: usize = 10_000_000;
 
 /// The fraction of a step within which two communication points count as equal.
 const CLOSE: f64 = 1e-9;
@@ -58,8 +62,7 @@ impl SimulationSpec {
         }
     }
 
-    /// Checks the settings: finite, start < stop, 0 < h, at most
-    /// [`controller::MAX_STEPS`] steps.
+    /// Checks the settings: finite, start < stop, 0 < h, at most [`MAX_STEPS`] steps.
     pub fn validate(&self) -> Result<(), MasterError> {
         let bad = |name, value, reason| {
             Err(MasterError::Setting {
@@ -84,7 +87,7 @@ impl SimulationSpec {
             return bad(
                 "step",
                 self.step,
-                "gives more than 10000000 communication steps (controller::MAX_STEPS) \
+                "gives more than 10000000 communication steps (the limit of a simulation) \
                  from start to stop",
             );
         }

@@ -8,13 +8,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 fn fmu() -> Option<PathBuf> {
-    match std::env::var_os("ILCOSIM_FMU") {
-        Some(p) if !p.is_empty() => Some(PathBuf::from(p)),
-        _ => {
-            eprintln!("skipping: ILCOSIM_FMU is not set (cargo xtask test sets it)");
-            None
-        }
-    }
+    test_support::fmu_or_skip(module_path!())
 }
 
 /// Runs `cosim args` in `cwd`, asserting success; returns stdout.

@@ -12,13 +12,7 @@ use std::time::{Duration, Instant};
 const TRIALS: &str = "40";
 
 fn fmu() -> Option<PathBuf> {
-    match std::env::var_os("ILCOSIM_FMU") {
-        Some(p) if !p.is_empty() => Some(PathBuf::from(p)),
-        _ => {
-            eprintln!("skipping: ILCOSIM_FMU is not set (cargo xtask test sets it)");
-            None
-        }
-    }
+    test_support::fmu_or_skip(module_path!())
 }
 
 /// `cosim ilc` writing to `out`. Its temporary files (the unpacked FMU) go next to `out`, so

@@ -22,13 +22,7 @@ use std::process::Command;
 const TRIALS: u64 = 20;
 
 fn fmu() -> Option<PathBuf> {
-    match std::env::var_os("ILCOSIM_FMU") {
-        Some(p) if !p.is_empty() => Some(PathBuf::from(p)),
-        _ => {
-            eprintln!("skipping: ILCOSIM_FMU is not set (cargo xtask test sets it)");
-            None
-        }
-    }
+    test_support::fmu_or_skip(module_path!())
 }
 
 /// Runs `custom-cosim ilc` on `fmu` into `out` with `args`; returns (success, stderr).

@@ -5,6 +5,7 @@
 //! The stub integrates dx/dt = k·u exactly for inputs held over a step, so after n steps of h
 //! with constant u, x = k·u·n·h.
 
+use std::path::Path;
 use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
@@ -592,4 +593,45 @@ fn fmu_messages_reach_the_log_crate_and_a_panicking_hook_is_contained() {
         ours[1].1,
         "to-log [logStatusError] fmi2Error: non-positive step size -1 at t = 0"
     );
+}
+
+/// The crate's example `step` (built by `cargo test` next to this binary) on the Stub FMU:
+/// x' = k u with u held, so x(t) = k u t exactly on every row.
+#[test]
+fn the_step_example_runs_a_third_party_fmu() {
+    let dir = tempfile::tempdir().unwrap();
+    let fmu = stub_fmu(dir.path());
+    let exe = std::env::current_exe().unwrap();
+    let example = exe
+        .parent()
+        .and_then(Path::parent)
+        .unwrap()
+        .join("examples/step");
+    let out = std::process::Command::new(&example)
+        .arg(&fmu)
+        .args(["1", "0.125", "k=3", "u=2"])
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run {}: {e}", example.display()));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("time,x"));
+    let rows: Vec<(f64, f64)> = lines
+        .map(|l| {
+            let (t, x) = l.split_once(',').unwrap();
+            (t.parse().unwrap(), x.parse().unwrap())
+        })
+        .collect();
+    assert_eq!(rows.len(), 9);
+    for (t, x) in rows {
+        assert!(
+            (x - 6.0 * t).abs() <= 1e-12,
+            "x({t}) = {x}, expected {}",
+            6.0 * t
+        );
+    }
 }

@@ -4,11 +4,9 @@
 use super::model::TwoLinkArm;
 use super::variables::{EnumType, UNITS, VARIABLES};
 use crate::physics::PlantConfig;
-use fmi_export::description::{self as build, GUID_PLACEHOLDER};
+use fmi_export::description::{self as build, DescriptionSpec, GUID_PLACEHOLDER};
 use fmi_export::Model;
-use model_description::{
-    CoSimulation, DateTime, DefaultExperiment, ModelDescription, VariableNamingConvention,
-};
+use model_description::{CoSimulation, DateTime, DefaultExperiment, ModelDescription};
 
 /// `modelIdentifier` and model name: the shared library is `TwoLinkArm.so`.
 pub const MODEL_IDENTIFIER: &str = "TwoLinkArm";
@@ -40,38 +38,35 @@ pub fn guid() -> &'static str {
 
 fn undated_description(guid: &str) -> ModelDescription {
     let defaults = PlantConfig::default();
-    ModelDescription {
-        description: Some(
-            "Planar two-link robot arm (point masses at the link tips, gravity in the plane) \
-             with joint friction (none, Coulomb + viscous, Stribeck, LuGre) and stick-slip \
-             handling; inputs are the joint torques"
-                .to_owned(),
-        ),
-        version: Some(env!("CARGO_PKG_VERSION").to_owned()),
-        license: Some(env!("CARGO_PKG_LICENSE").to_owned()),
-        generation_tool: Some(format!("plant-fmu {}", env!("CARGO_PKG_VERSION"))),
-        variable_naming_convention: VariableNamingConvention::Structured,
-        co_simulation: Some(CoSimulation {
-            model_identifier: MODEL_IDENTIFIER.to_owned(),
-            can_handle_variable_communication_step_size: true,
-            can_not_use_memory_management_functions: true,
-            can_get_and_set_fmu_state: true,
-            can_serialize_fmu_state: true,
-            ..CoSimulation::default()
-        }),
-        unit_definitions: build::unit_definitions(&UNITS),
-        type_definitions: build::type_definitions(&VARIABLES),
-        log_categories: build::log_categories(TwoLinkArm::LOG_CATEGORIES),
-        default_experiment: Some(DefaultExperiment {
-            start_time: Some(DEFAULT_START_TIME),
-            stop_time: Some(DEFAULT_STOP_TIME),
-            tolerance: None,
-            step_size: Some(DEFAULT_STEP_SIZE),
-        }),
-        model_variables: build::model_variables(&VARIABLES, &defaults),
-        model_structure: build::model_structure(&VARIABLES),
-        ..ModelDescription::new(MODEL_IDENTIFIER, guid)
-    }
+    build::table_description(
+        &DescriptionSpec {
+            model_identifier: MODEL_IDENTIFIER,
+            description: "Planar two-link robot arm (point masses at the link tips, gravity in \
+                          the plane) with joint friction (none, Coulomb + viscous, Stribeck, \
+                          LuGre) and stick-slip handling; inputs are the joint torques",
+            crate_name: env!("CARGO_PKG_NAME"),
+            version: env!("CARGO_PKG_VERSION"),
+            license: env!("CARGO_PKG_LICENSE"),
+            co_simulation: CoSimulation {
+                can_handle_variable_communication_step_size: true,
+                can_not_use_memory_management_functions: true,
+                can_get_and_set_fmu_state: true,
+                can_serialize_fmu_state: true,
+                ..CoSimulation::default()
+            },
+            units: &UNITS,
+            table: &VARIABLES,
+            defaults: &defaults,
+            log_categories: TwoLinkArm::LOG_CATEGORIES,
+            default_experiment: DefaultExperiment {
+                start_time: Some(DEFAULT_START_TIME),
+                stop_time: Some(DEFAULT_STOP_TIME),
+                tolerance: None,
+                step_size: Some(DEFAULT_STEP_SIZE),
+            },
+        },
+        guid,
+    )
 }
 
 /// The enumeration types used by the table, each once, in order of first use.

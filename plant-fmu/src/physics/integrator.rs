@@ -30,8 +30,8 @@ use super::events;
 use super::friction::sgn;
 use super::lugre::LuGreModel;
 use super::modes::{JointMode, Point, StaticModel};
-use super::plant::{PlantState, StepError, StepStats};
 use super::rk::{initial_step, DenseOutput, PairStep, Tolerance};
+use super::state::{PlantState, StepError, StepStats};
 use super::{dop853, dopri5, rosenbrock};
 
 /// Most events located in one communication interval before the plant gives up (a Zeno-like

@@ -30,9 +30,11 @@ mod modes;
 mod plant;
 mod rk;
 mod rosenbrock;
+mod state;
 
 pub use config::{
     ArmParams, FrictionModel, JointFriction, ParamError, PlantConfig, SolverMethod, SolverSettings,
     Stiction,
 };
-pub use plant::{Outputs, Plant, PlantState, StepError, StepStats};
+pub use plant::Plant;
+pub use state::{Outputs, PlantState, StepError, StepStats};

@@ -77,7 +77,7 @@ fn instantiate_without_callbacks_returns_null() {
     let mut callbacks = sink.callbacks();
     // SAFETY: valid strings; NULL callbacks pointer.
     let c = unsafe {
-        (api().instantiate.unwrap())(
+        (api().instantiate)(
             c"no callbacks".as_ptr(),
             fmi2Type_fmi2CoSimulation,
             guid().as_ptr(),
@@ -91,7 +91,7 @@ fn instantiate_without_callbacks_returns_null() {
     callbacks.logger = None;
     // SAFETY: valid strings and callbacks without logger.
     let c = unsafe {
-        (api().instantiate.unwrap())(
+        (api().instantiate)(
             c"no logger".as_ptr(),
             fmi2Type_fmi2CoSimulation,
             guid().as_ptr(),
@@ -113,8 +113,8 @@ fn null_arrays_with_elements_are_refused() {
     // SAFETY: NULL pointers with nvr = 1 are what is tested; the FMU must not read them.
     let statuses = unsafe {
         [
-            (api().get_real.unwrap())(inst.c, ptr::null(), 1, out.as_mut_ptr()),
-            (api().get_real.unwrap())(inst.c, vrs.as_ptr(), 1, ptr::null_mut()),
+            (api().get_real)(inst.c, ptr::null(), 1, out.as_mut_ptr()),
+            (api().get_real)(inst.c, vrs.as_ptr(), 1, ptr::null_mut()),
         ]
     };
     assert_eq!(statuses[0], ERROR);
@@ -128,7 +128,7 @@ fn null_arrays_with_elements_are_refused() {
 
     let inst = Inst::new("null values");
     // SAFETY: as above.
-    let status = unsafe { (api().set_real.unwrap())(inst.c, vrs.as_ptr(), 1, ptr::null()) };
+    let status = unsafe { (api().set_real)(inst.c, vrs.as_ptr(), 1, ptr::null()) };
     assert_eq!(status, ERROR);
     assert_error(&inst, &["fmi2SetReal", "value is NULL"]);
 
@@ -136,7 +136,7 @@ fn null_arrays_with_elements_are_refused() {
     let inst = Inst::new("empty");
     inst.initialize();
     // SAFETY: nothing is read or written for nvr = 0.
-    let status = unsafe { (api().get_real.unwrap())(inst.c, ptr::null(), 0, ptr::null_mut()) };
+    let status = unsafe { (api().get_real)(inst.c, ptr::null(), 0, ptr::null_mut()) };
     assert_eq!(status, OK);
 }
 
@@ -167,7 +167,7 @@ fn unknown_and_mistyped_value_references_are_named() {
     let vrs = [vr("m1")];
     let values = [c"x".as_ptr()];
     // SAFETY: arrays of one element.
-    let status = unsafe { (api().set_string.unwrap())(inst.c, vrs.as_ptr(), 1, values.as_ptr()) };
+    let status = unsafe { (api().set_string)(inst.c, vrs.as_ptr(), 1, values.as_ptr()) };
     assert_eq!(status, ERROR);
     assert_error(&inst, &["(m1) is a Real variable, not String"]);
 }
@@ -250,7 +250,7 @@ fn the_communication_point_tolerance_is_relative() {
 fn stepping_past_the_stop_time_is_refused() {
     let inst = Inst::new("stop time");
     // SAFETY: valid component.
-    let status = unsafe { (api().setup_experiment.unwrap())(inst.c, 0, 0.0, 0.0, 1, 2e-3) };
+    let status = unsafe { (api().setup_experiment)(inst.c, 0, 0.0, 0.0, 1, 2e-3) };
     assert_eq!(status, OK);
     assert_eq!(inst.enter_initialization_mode(), OK);
     assert_eq!(inst.exit_initialization_mode(), OK);
@@ -349,7 +349,7 @@ fn setup_experiment_checks_its_arguments() {
         let inst = Inst::new("setup");
         // SAFETY: valid component.
         let status = unsafe {
-            (api().setup_experiment.unwrap())(inst.c, tol_defined, tol, start, stop_defined, stop)
+            (api().setup_experiment)(inst.c, tol_defined, tol, start, stop_defined, stop)
         };
         assert_eq!(status, ERROR, "{fragment}");
         assert_error(&inst, &["fmi2SetupExperiment", fragment]);
@@ -372,7 +372,7 @@ fn unsupported_functions_say_why() {
         // SAFETY: arrays of one element.
         let status = unsafe {
             match i {
-                0 => (api().get_directional_derivative.unwrap())(
+                0 => (api().get_directional_derivative)(
                     inst.c,
                     vrs.as_ptr(),
                     1,
@@ -381,14 +381,14 @@ fn unsupported_functions_say_why() {
                     [1.0].as_ptr(),
                     out.as_mut_ptr(),
                 ),
-                1 => (api().set_real_input_derivatives.unwrap())(
+                1 => (api().set_real_input_derivatives)(
                     inst.c,
                     vrs.as_ptr(),
                     1,
                     order.as_ptr(),
                     [1.0].as_ptr(),
                 ),
-                _ => (api().get_real_output_derivatives.unwrap())(
+                _ => (api().get_real_output_derivatives)(
                     inst.c,
                     vrs.as_ptr(),
                     1,
@@ -417,18 +417,18 @@ fn status_queries() {
     unsafe {
         let a = api();
         assert_eq!(
-            (a.get_real_status.unwrap())(inst.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut time),
+            (a.get_real_status)(inst.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut time),
             OK
         );
         assert_eq!(
-            (a.get_boolean_status.unwrap())(inst.c, fmi2StatusKind_fmi2Terminated, &mut flag),
+            (a.get_boolean_status)(inst.c, fmi2StatusKind_fmi2Terminated, &mut flag),
             OK
         );
         assert_eq!(
-            (a.get_status.unwrap())(inst.c, fmi2StatusKind_fmi2DoStepStatus, &mut status),
+            (a.get_status)(inst.c, fmi2StatusKind_fmi2DoStepStatus, &mut status),
             fmi2Status_fmi2Discard
         );
-        assert_eq!((a.get_real_status.unwrap())(inst.c, 77, &mut time), ERROR);
+        assert_eq!((a.get_real_status)(inst.c, 77, &mut time), ERROR);
     }
     // The instance time is the last communication point plus the step.
     assert_eq!(time, 2.0 * h + h);
@@ -450,7 +450,7 @@ fn status_queries() {
 fn fmu_state_arguments_are_checked() {
     let inst = Inst::new("state args");
     // SAFETY: NULL out-pointer.
-    let status = unsafe { (api().get_fmu_state.unwrap())(inst.c, ptr::null_mut()) };
+    let status = unsafe { (api().get_fmu_state)(inst.c, ptr::null_mut()) };
     assert_eq!(status, ERROR);
     assert_error(&inst, &["fmi2GetFMUstate: FMUstate is NULL"]);
 
@@ -483,12 +483,7 @@ fn fmu_state_arguments_are_checked() {
     let mut buffer = [0u8; 8];
     // SAFETY: buffer of 8 bytes.
     let status = unsafe {
-        (api().serialize_fmu_state.unwrap())(
-            inst.c,
-            state,
-            buffer.as_mut_ptr().cast(),
-            buffer.len(),
-        )
+        (api().serialize_fmu_state)(inst.c, state, buffer.as_mut_ptr().cast(), buffer.len())
     };
     assert_eq!(status, ERROR);
     assert_error(&inst, &["size = 8 is smaller than the serialized state"]);
@@ -501,7 +496,7 @@ fn user_text_never_becomes_a_format_string() {
     let inst = Inst::new("format %s%n%d");
     let categories = [c"%s%s%s%n".as_ptr()];
     // SAFETY: one valid category string.
-    let status = unsafe { (api().set_debug_logging.unwrap())(inst.c, 1, 1, categories.as_ptr()) };
+    let status = unsafe { (api().set_debug_logging)(inst.c, 1, 1, categories.as_ptr()) };
     assert_eq!(status, ERROR);
     let log = inst.sink.take();
     assert_eq!(log.len(), 1, "{log:?}");
@@ -544,7 +539,7 @@ fn debug_logging_follows_the_categories() {
     // Only errors: calls are no longer logged, errors are.
     let only_errors = [c"logStatusError".as_ptr()];
     // SAFETY: one valid category string.
-    let status = unsafe { (api().set_debug_logging.unwrap())(inst.c, 1, 1, only_errors.as_ptr()) };
+    let status = unsafe { (api().set_debug_logging)(inst.c, 1, 1, only_errors.as_ptr()) };
     assert_eq!(status, OK);
     inst.sink.take();
     assert_eq!(inst.do_step(0.0, 1e-3), OK);
@@ -557,7 +552,7 @@ fn debug_logging_follows_the_categories() {
     // Only calls: no other debug message, but the reason of an error still comes.
     let only_calls = [c"logCalls".as_ptr()];
     // SAFETY: one valid category string.
-    let status = unsafe { (api().set_debug_logging.unwrap())(inst.c, 1, 1, only_calls.as_ptr()) };
+    let status = unsafe { (api().set_debug_logging)(inst.c, 1, 1, only_calls.as_ptr()) };
     assert_eq!(status, OK);
     inst.sink.take();
     assert_eq!(inst.do_step(0.0, 1e-3), ERROR); // the instance is in the error state
@@ -567,7 +562,7 @@ fn debug_logging_follows_the_categories() {
     // Logging off: no debug message at all, errors still (they are not debug logging).
     let inst = Inst::new("quiet");
     // SAFETY: no categories.
-    let status = unsafe { (api().set_debug_logging.unwrap())(inst.c, 0, 0, ptr::null()) };
+    let status = unsafe { (api().set_debug_logging)(inst.c, 0, 0, ptr::null()) };
     assert_eq!(status, OK);
     inst.initialize();
     assert!(inst.sink.take().is_empty());
@@ -580,7 +575,7 @@ fn debug_logging_follows_the_categories() {
     let inst = Inst::new("null category");
     let categories = [ptr::null()];
     // SAFETY: one (NULL) entry.
-    let status = unsafe { (api().set_debug_logging.unwrap())(inst.c, 1, 1, categories.as_ptr()) };
+    let status = unsafe { (api().set_debug_logging)(inst.c, 1, 1, categories.as_ptr()) };
     assert_eq!(status, ERROR);
     assert_error(&inst, &["categories[0] is NULL"]);
 }

@@ -3,57 +3,11 @@
 
 use crate::fmi_support;
 
+use fmi_import::FMI2_CS_FUNCTIONS;
 use fmi_support::{api, library_path};
 use std::collections::BTreeSet;
 use std::ffi::CStr;
 use std::process::Command;
-
-/// FMI 2.0.4, sections 2.1 and 4.2: the 25 common functions and the 9 Co-Simulation ones.
-const FMI2_CS_FUNCTIONS: [&str; 34] = [
-    // 2.1.4 inquire platform and version
-    "fmi2GetTypesPlatform",
-    "fmi2GetVersion",
-    // 2.1.5 creation, destruction and logging
-    "fmi2SetDebugLogging",
-    "fmi2Instantiate",
-    "fmi2FreeInstance",
-    // 2.1.6 initialization, termination, reset
-    "fmi2SetupExperiment",
-    "fmi2EnterInitializationMode",
-    "fmi2ExitInitializationMode",
-    "fmi2Terminate",
-    "fmi2Reset",
-    // 2.1.7 getting and setting variable values
-    "fmi2GetReal",
-    "fmi2GetInteger",
-    "fmi2GetBoolean",
-    "fmi2GetString",
-    "fmi2SetReal",
-    "fmi2SetInteger",
-    "fmi2SetBoolean",
-    "fmi2SetString",
-    // 2.1.8 getting and setting the complete FMU state
-    "fmi2GetFMUstate",
-    "fmi2SetFMUstate",
-    "fmi2FreeFMUstate",
-    "fmi2SerializedFMUstateSize",
-    "fmi2SerializeFMUstate",
-    "fmi2DeSerializeFMUstate",
-    // 2.1.9 partial derivatives
-    "fmi2GetDirectionalDerivative",
-    // 4.2.1 transfer of input / output values and parameters
-    "fmi2SetRealInputDerivatives",
-    "fmi2GetRealOutputDerivatives",
-    // 4.2.2 computation
-    "fmi2DoStep",
-    "fmi2CancelStep",
-    // 4.2.3 retrieving status information from the slave
-    "fmi2GetStatus",
-    "fmi2GetRealStatus",
-    "fmi2GetIntegerStatus",
-    "fmi2GetBooleanStatus",
-    "fmi2GetStringStatus",
-];
 
 fn tool_output(tool: &str, args: &[&str]) -> String {
     let out = Command::new(tool)
@@ -76,7 +30,7 @@ fn exports_exactly_the_34_fmi2_cs_functions() {
         .lines()
         .filter_map(|line| line.split_whitespace().nth(2))
         .collect();
-    let expected: BTreeSet<&str> = FMI2_CS_FUNCTIONS.into_iter().collect();
+    let expected: BTreeSet<&str> = FMI2_CS_FUNCTIONS.iter().copied().collect();
     assert_eq!(expected.len(), 34);
     assert_eq!(exported, expected, "nm -D --defined-only:\n{listing}");
     for line in listing.lines() {
@@ -119,9 +73,9 @@ fn needs_only_the_c_runtime() {
 fn reports_fmi_version_and_types_platform() {
     let api = api();
     // SAFETY: both return pointers to static NUL-terminated strings.
-    let version = unsafe { CStr::from_ptr((api.get_version.unwrap())()) };
+    let version = unsafe { CStr::from_ptr((api.get_version)()) };
     // SAFETY: as above.
-    let platform = unsafe { CStr::from_ptr((api.get_types_platform.unwrap())()) };
+    let platform = unsafe { CStr::from_ptr((api.get_types_platform)()) };
     assert_eq!(version.to_str().unwrap(), "2.0");
     assert_eq!(platform.to_str().unwrap(), "default");
 }

@@ -71,7 +71,7 @@ fn get_fmu_state_into_an_existing_state_overwrites_it() {
     let original = state;
     run(&inst, 40, 60, 0.0);
     // SAFETY: pointer to a local holding a handle of this instance.
-    let status = unsafe { (fmi_support::api().get_fmu_state.unwrap())(inst.c, &mut state) };
+    let status = unsafe { (fmi_support::api().get_fmu_state)(inst.c, &mut state) };
     assert_eq!(status, OK);
     assert_eq!(state, original, "the same handle is reused");
     let expected = run(&inst, 60, 80, 0.0);
@@ -226,7 +226,7 @@ fn a_restored_state_that_forces_endless_internal_steps_fails_the_step() {
         let mut time = f64::NAN;
         // SAFETY: a live instance and a pointer to a local.
         let status = unsafe {
-            (api().get_real_status.unwrap())(
+            (api().get_real_status)(
                 inst.c,
                 fmi_sys::fmi2::fmi2StatusKind_fmi2LastSuccessfulTime,
                 &mut time,

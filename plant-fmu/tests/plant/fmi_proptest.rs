@@ -230,39 +230,39 @@ fn execute(inst: &Inst, m: &mut Model, op: &Op) -> (fmi2Status, Expect) {
             let (status, valid) = unsafe {
                 match cats {
                     Categories::All => (
-                        (a.set_debug_logging.unwrap())(c, i32::from(*on), 0, ptr::null()),
+                        (a.set_debug_logging)(c, i32::from(*on), 0, ptr::null()),
                         true,
                     ),
                     Categories::OnlyErrors => {
                         let list = [c"logStatusError".as_ptr()];
                         (
-                            (a.set_debug_logging.unwrap())(c, i32::from(*on), 1, list.as_ptr()),
+                            (a.set_debug_logging)(c, i32::from(*on), 1, list.as_ptr()),
                             true,
                         )
                     }
                     Categories::OnlyCalls => {
                         let list = [c"logCalls".as_ptr()];
                         (
-                            (a.set_debug_logging.unwrap())(c, i32::from(*on), 1, list.as_ptr()),
+                            (a.set_debug_logging)(c, i32::from(*on), 1, list.as_ptr()),
                             true,
                         )
                     }
                     Categories::Unknown => {
                         let list = [c"logEverything".as_ptr()];
                         (
-                            (a.set_debug_logging.unwrap())(c, i32::from(*on), 1, list.as_ptr()),
+                            (a.set_debug_logging)(c, i32::from(*on), 1, list.as_ptr()),
                             false,
                         )
                     }
                     Categories::NullEntry => {
                         let list = [ptr::null()];
                         (
-                            (a.set_debug_logging.unwrap())(c, i32::from(*on), 1, list.as_ptr()),
+                            (a.set_debug_logging)(c, i32::from(*on), 1, list.as_ptr()),
                             false,
                         )
                     }
                     Categories::NullArray => (
-                        (a.set_debug_logging.unwrap())(c, i32::from(*on), 2, ptr::null()),
+                        (a.set_debug_logging)(c, i32::from(*on), 2, ptr::null()),
                         false,
                     ),
                 }
@@ -275,7 +275,7 @@ fn execute(inst: &Inst, m: &mut Model, op: &Op) -> (fmi2Status, Expect) {
         }
         Op::SetupExperiment { tolerance, start } => {
             let status = unsafe {
-                (a.setup_experiment.unwrap())(
+                (a.setup_experiment)(
                     c,
                     i32::from(tolerance.is_some()),
                     tolerance.unwrap_or(0.0),
@@ -344,7 +344,7 @@ fn execute(inst: &Inst, m: &mut Model, op: &Op) -> (fmi2Status, Expect) {
             } else {
                 real.as_mut_ptr()
             };
-            let status = unsafe { (a.get_real.unwrap())(c, vr_ptr, 1, value_ptr) };
+            let status = unsafe { (a.get_real)(c, vr_ptr, 1, value_ptr) };
             let ok = !null_vr
                 && !null_value
                 && match target {
@@ -379,7 +379,7 @@ fn execute(inst: &Inst, m: &mut Model, op: &Op) -> (fmi2Status, Expect) {
         Op::GetStringWithVr => {
             let vrs = [vr("q1")];
             let mut out = [ptr::null::<fmi2Char>()];
-            let status = unsafe { (a.get_string.unwrap())(c, vrs.as_ptr(), 1, out.as_mut_ptr()) };
+            let status = unsafe { (a.get_string)(c, vrs.as_ptr(), 1, out.as_mut_ptr()) };
             (status, Expect::Error)
         }
         Op::DoStep { time, h } => {
@@ -463,7 +463,7 @@ fn execute(inst: &Inst, m: &mut Model, op: &Op) -> (fmi2Status, Expect) {
             let order = [1];
             let status = unsafe {
                 match which {
-                    0 => (a.get_directional_derivative.unwrap())(
+                    0 => (a.get_directional_derivative)(
                         c,
                         vrs.as_ptr(),
                         1,
@@ -472,14 +472,14 @@ fn execute(inst: &Inst, m: &mut Model, op: &Op) -> (fmi2Status, Expect) {
                         [1.0].as_ptr(),
                         real.as_mut_ptr(),
                     ),
-                    1 => (a.set_real_input_derivatives.unwrap())(
+                    1 => (a.set_real_input_derivatives)(
                         c,
                         vrs.as_ptr(),
                         1,
                         order.as_ptr(),
                         [1.0].as_ptr(),
                     ),
-                    _ => (a.get_real_output_derivatives.unwrap())(
+                    _ => (a.get_real_output_derivatives)(
                         c,
                         vrs.as_ptr(),
                         1,
@@ -490,17 +490,17 @@ fn execute(inst: &Inst, m: &mut Model, op: &Op) -> (fmi2Status, Expect) {
             };
             (status, Expect::Error)
         }
-        Op::CancelStep => (unsafe { (a.cancel_step.unwrap())(c) }, Expect::Error),
+        Op::CancelStep => (unsafe { (a.cancel_step)(c) }, Expect::Error),
         Op::Status { function, kind } => {
             let mut status_out = OK;
             let mut string = ptr::null::<fmi2Char>();
             let status = unsafe {
                 match function {
-                    0 => (a.get_status.unwrap())(c, *kind, &mut status_out),
-                    1 => (a.get_real_status.unwrap())(c, *kind, real.as_mut_ptr()),
-                    2 => (a.get_integer_status.unwrap())(c, *kind, int.as_mut_ptr()),
-                    3 => (a.get_boolean_status.unwrap())(c, *kind, int.as_mut_ptr()),
-                    _ => (a.get_string_status.unwrap())(c, *kind, &mut string),
+                    0 => (a.get_status)(c, *kind, &mut status_out),
+                    1 => (a.get_real_status)(c, *kind, real.as_mut_ptr()),
+                    2 => (a.get_integer_status)(c, *kind, int.as_mut_ptr()),
+                    3 => (a.get_boolean_status)(c, *kind, int.as_mut_ptr()),
+                    _ => (a.get_string_status)(c, *kind, &mut string),
                 }
             };
             let expect = match (function, *kind) {

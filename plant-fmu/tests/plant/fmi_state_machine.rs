@@ -39,39 +39,20 @@ impl S {
     }
 }
 
-/// The functions taking an instance, except fmi2FreeInstance (tested separately).
-const FUNCTIONS: [&str; 30] = [
-    "fmi2SetDebugLogging",
-    "fmi2SetupExperiment",
-    "fmi2EnterInitializationMode",
-    "fmi2ExitInitializationMode",
-    "fmi2Terminate",
-    "fmi2Reset",
-    "fmi2GetReal",
-    "fmi2GetInteger",
-    "fmi2GetBoolean",
-    "fmi2GetString",
-    "fmi2SetReal",
-    "fmi2SetInteger",
-    "fmi2SetBoolean",
-    "fmi2SetString",
-    "fmi2GetFMUstate",
-    "fmi2SetFMUstate",
-    "fmi2FreeFMUstate",
-    "fmi2SerializedFMUstateSize",
-    "fmi2SerializeFMUstate",
-    "fmi2DeSerializeFMUstate",
-    "fmi2GetDirectionalDerivative",
-    "fmi2SetRealInputDerivatives",
-    "fmi2GetRealOutputDerivatives",
-    "fmi2DoStep",
-    "fmi2CancelStep",
-    "fmi2GetStatus",
-    "fmi2GetRealStatus",
-    "fmi2GetIntegerStatus",
-    "fmi2GetBooleanStatus",
-    "fmi2GetStringStatus",
-];
+/// The functions taking an instance, except fmi2FreeInstance (tested separately): the 34 of
+/// FMI 2.0 CS but the two queries of the library, fmi2Instantiate and fmi2FreeInstance.
+fn functions() -> impl Iterator<Item = &'static str> {
+    const WITHOUT_INSTANCE: [&str; 4] = [
+        "fmi2GetTypesPlatform",
+        "fmi2GetVersion",
+        "fmi2Instantiate",
+        "fmi2FreeInstance",
+    ];
+    fmi_import::FMI2_CS_FUNCTIONS
+        .iter()
+        .copied()
+        .filter(|f| !WITHOUT_INSTANCE.contains(f))
+}
 
 /// The oracle: FMI 2.0.4 section 4.2.4, table of the allowed function calls of a
 /// Co-Simulation slave, restricted to the reachable states.
@@ -178,45 +159,42 @@ fn invoke(inst: &Inst, function: &str, fixture: &Fixture) -> fmi2Status {
     // SAFETY: every pointer refers to a local of the right type and length.
     unsafe {
         match function {
-            "fmi2SetDebugLogging" => (a.set_debug_logging.unwrap())(c, 1, 0, ptr::null()),
-            "fmi2SetupExperiment" => (a.setup_experiment.unwrap())(c, 0, 0.0, 0.0, 0, 0.0),
-            "fmi2EnterInitializationMode" => (a.enter_initialization_mode.unwrap())(c),
-            "fmi2ExitInitializationMode" => (a.exit_initialization_mode.unwrap())(c),
-            "fmi2Terminate" => (a.terminate.unwrap())(c),
-            "fmi2Reset" => (a.reset.unwrap())(c),
-            "fmi2GetReal" => (a.get_real.unwrap())(c, q1.as_ptr(), 1, real.as_mut_ptr()),
+            "fmi2SetDebugLogging" => (a.set_debug_logging)(c, 1, 0, ptr::null()),
+            "fmi2SetupExperiment" => (a.setup_experiment)(c, 0, 0.0, 0.0, 0, 0.0),
+            "fmi2EnterInitializationMode" => (a.enter_initialization_mode)(c),
+            "fmi2ExitInitializationMode" => (a.exit_initialization_mode)(c),
+            "fmi2Terminate" => (a.terminate)(c),
+            "fmi2Reset" => (a.reset)(c),
+            "fmi2GetReal" => (a.get_real)(c, q1.as_ptr(), 1, real.as_mut_ptr()),
             "fmi2GetInteger" => {
                 let fm = [vr("friction_model")];
-                (a.get_integer.unwrap())(c, fm.as_ptr(), 1, int.as_mut_ptr())
+                (a.get_integer)(c, fm.as_ptr(), 1, int.as_mut_ptr())
             }
             "fmi2GetBoolean" => {
                 let asym = [vr("joint1.asymmetric")];
-                (a.get_boolean.unwrap())(c, asym.as_ptr(), 1, int.as_mut_ptr())
+                (a.get_boolean)(c, asym.as_ptr(), 1, int.as_mut_ptr())
             }
-            "fmi2GetString" => (a.get_string.unwrap())(c, q1.as_ptr(), 0, string.as_mut_ptr()),
-            "fmi2SetReal" => (a.set_real.unwrap())(c, tau1.as_ptr(), 1, [0.5].as_ptr()),
-            "fmi2SetInteger" => (a.set_integer.unwrap())(c, q1.as_ptr(), 0, int.as_ptr()),
-            "fmi2SetBoolean" => (a.set_boolean.unwrap())(c, q1.as_ptr(), 0, int.as_ptr()),
-            "fmi2SetString" => (a.set_string.unwrap())(c, q1.as_ptr(), 0, string.as_ptr()),
-            "fmi2GetFMUstate" => (a.get_fmu_state.unwrap())(c, &mut state),
-            "fmi2SetFMUstate" => (a.set_fmu_state.unwrap())(c, fixture.state),
-            "fmi2FreeFMUstate" => (a.free_fmu_state.unwrap())(c, &mut state),
+            "fmi2GetString" => (a.get_string)(c, q1.as_ptr(), 0, string.as_mut_ptr()),
+            "fmi2SetReal" => (a.set_real)(c, tau1.as_ptr(), 1, [0.5].as_ptr()),
+            "fmi2SetInteger" => (a.set_integer)(c, q1.as_ptr(), 0, int.as_ptr()),
+            "fmi2SetBoolean" => (a.set_boolean)(c, q1.as_ptr(), 0, int.as_ptr()),
+            "fmi2SetString" => (a.set_string)(c, q1.as_ptr(), 0, string.as_ptr()),
+            "fmi2GetFMUstate" => (a.get_fmu_state)(c, &mut state),
+            "fmi2SetFMUstate" => (a.set_fmu_state)(c, fixture.state),
+            "fmi2FreeFMUstate" => (a.free_fmu_state)(c, &mut state),
             "fmi2SerializedFMUstateSize" => {
-                (a.serialized_fmu_state_size.unwrap())(c, fixture.state, &mut size)
+                (a.serialized_fmu_state_size)(c, fixture.state, &mut size)
             }
-            "fmi2SerializeFMUstate" => (a.serialize_fmu_state.unwrap())(
-                c,
-                fixture.state,
-                buffer.as_mut_ptr().cast(),
-                buffer.len(),
-            ),
-            "fmi2DeSerializeFMUstate" => (a.deserialize_fmu_state.unwrap())(
+            "fmi2SerializeFMUstate" => {
+                (a.serialize_fmu_state)(c, fixture.state, buffer.as_mut_ptr().cast(), buffer.len())
+            }
+            "fmi2DeSerializeFMUstate" => (a.deserialize_fmu_state)(
                 c,
                 fixture.bytes.as_ptr().cast(),
                 fixture.bytes.len(),
                 &mut state,
             ),
-            "fmi2GetDirectionalDerivative" => (a.get_directional_derivative.unwrap())(
+            "fmi2GetDirectionalDerivative" => (a.get_directional_derivative)(
                 c,
                 q1.as_ptr(),
                 1,
@@ -225,43 +203,31 @@ fn invoke(inst: &Inst, function: &str, fixture: &Fixture) -> fmi2Status {
                 [1.0].as_ptr(),
                 real.as_mut_ptr(),
             ),
-            "fmi2SetRealInputDerivatives" => (a.set_real_input_derivatives.unwrap())(
-                c,
-                tau1.as_ptr(),
-                1,
-                order.as_ptr(),
-                [1.0].as_ptr(),
-            ),
-            "fmi2GetRealOutputDerivatives" => (a.get_real_output_derivatives.unwrap())(
-                c,
-                q1.as_ptr(),
-                1,
-                order.as_ptr(),
-                real.as_mut_ptr(),
-            ),
-            "fmi2DoStep" => (a.do_step.unwrap())(c, 0.0, 1e-3, 0),
-            "fmi2CancelStep" => (a.cancel_step.unwrap())(c),
-            "fmi2GetStatus" => {
-                (a.get_status.unwrap())(c, fmi2StatusKind_fmi2DoStepStatus, &mut status_out)
+            "fmi2SetRealInputDerivatives" => {
+                (a.set_real_input_derivatives)(c, tau1.as_ptr(), 1, order.as_ptr(), [1.0].as_ptr())
             }
-            "fmi2GetRealStatus" => (a.get_real_status.unwrap())(
+            "fmi2GetRealOutputDerivatives" => (a.get_real_output_derivatives)(
                 c,
-                fmi2StatusKind_fmi2LastSuccessfulTime,
+                q1.as_ptr(),
+                1,
+                order.as_ptr(),
                 real.as_mut_ptr(),
             ),
-            "fmi2GetIntegerStatus" => (a.get_integer_status.unwrap())(
-                c,
-                fmi2StatusKind_fmi2LastSuccessfulTime,
-                int.as_mut_ptr(),
-            ),
+            "fmi2DoStep" => (a.do_step)(c, 0.0, 1e-3, 0),
+            "fmi2CancelStep" => (a.cancel_step)(c),
+            "fmi2GetStatus" => (a.get_status)(c, fmi2StatusKind_fmi2DoStepStatus, &mut status_out),
+            "fmi2GetRealStatus" => {
+                (a.get_real_status)(c, fmi2StatusKind_fmi2LastSuccessfulTime, real.as_mut_ptr())
+            }
+            "fmi2GetIntegerStatus" => {
+                (a.get_integer_status)(c, fmi2StatusKind_fmi2LastSuccessfulTime, int.as_mut_ptr())
+            }
             "fmi2GetBooleanStatus" => {
-                (a.get_boolean_status.unwrap())(c, fmi2StatusKind_fmi2Terminated, int.as_mut_ptr())
+                (a.get_boolean_status)(c, fmi2StatusKind_fmi2Terminated, int.as_mut_ptr())
             }
-            "fmi2GetStringStatus" => (a.get_string_status.unwrap())(
-                c,
-                fmi2StatusKind_fmi2PendingStatus,
-                string.as_mut_ptr(),
-            ),
+            "fmi2GetStringStatus" => {
+                (a.get_string_status)(c, fmi2StatusKind_fmi2PendingStatus, string.as_mut_ptr())
+            }
             other => panic!("unknown function {other}"),
         }
     }
@@ -279,7 +245,7 @@ fn fixture(inst: &Inst) -> Fixture {
 fn every_function_in_every_state_follows_the_standard() {
     let mut forbidden = 0;
     let mut permitted = 0;
-    for function in FUNCTIONS {
+    for function in functions() {
         for state in STATES {
             let inst = Inst::new(&format!("sm {function} {state:?}"));
             let fixture = fixture(&inst);
@@ -343,7 +309,7 @@ fn null_and_freed_components_are_refused_without_crashing() {
     drop(freed);
     for c in [ptr::null_mut(), freed_handle, 0x1234usize as fmi2Component] {
         let fake = Inst::from_handle(c);
-        for function in FUNCTIONS {
+        for function in functions() {
             assert_eq!(
                 invoke(&fake, function, &fixture),
                 ERROR,

@@ -13,7 +13,7 @@
 
 use controller::{IlcController, IlcSettings, PaperTrajectory};
 use cosim::master::IlcExperiment;
-use ilcosim_tests::{paper_plant, PlantSlave};
+use ilcosim_tests::paper_error_l1;
 use plant_fmu::physics::FrictionModel;
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
@@ -21,26 +21,8 @@ use std::sync::Arc;
 /// Per-trial contraction bound of the slowest mode (joint 1 at 1 Hz, rounded up).
 const CONTRACTION: f64 = 0.93;
 
-fn error_l1_per_trial(friction: FrictionModel, trials: u64) -> Vec<f64> {
-    let slave = PlantSlave::new(paper_plant(friction)).unwrap();
-    let controller = IlcController::new(
-        Arc::new(PaperTrajectory::new()),
-        &IlcSettings::paper(),
-        1e-3,
-    )
-    .unwrap();
-    let mut experiment = IlcExperiment::new(slave, controller).unwrap();
-    let mut errors = Vec::new();
-    let run = experiment.run(trials, &AtomicBool::new(false), |outcome| {
-        errors.push(outcome.metrics.error_l1);
-        Ok::<(), std::io::Error>(())
-    });
-    assert_eq!(run.unwrap().total, trials);
-    errors
-}
-
 fn check_case(friction: FrictionModel) {
-    let e = error_l1_per_trial(friction, 30);
+    let e = paper_error_l1(friction, 30);
     // Trial 1 is PD feedback alone; the paper's Fig. 4/5 and an independent RK4 computation
     // put its error near 0.26.
     assert!(

@@ -9,27 +9,13 @@
 
 use controller::{IlcController, IlcSettings, PaperTrajectory};
 use cosim::master::IlcExperiment;
-use ilcosim_tests::{paper_plant, PlantSlave};
+use ilcosim_tests::paper_error_l1;
 use plant_fmu::physics::FrictionModel;
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 
 fn check(friction: FrictionModel) {
-    let slave = PlantSlave::new(paper_plant(friction)).unwrap();
-    let controller = IlcController::new(
-        Arc::new(PaperTrajectory::new()),
-        &IlcSettings::paper(),
-        1e-3,
-    )
-    .unwrap();
-    let mut experiment = IlcExperiment::new(slave, controller).unwrap();
-    let mut e = Vec::new();
-    experiment
-        .run(400, &AtomicBool::new(false), |o| {
-            e.push(o.metrics.error_l1);
-            Ok::<(), std::io::Error>(())
-        })
-        .unwrap();
+    let e = paper_error_l1(friction, 400);
     let ratio = e[99] / e[0];
     let worst_later = e[100..].iter().copied().fold(0.0, f64::max);
     eprintln!(

@@ -1,107 +1,18 @@
-//! Support for the FMI tests: loads the built `libplant_fmu.so` through the C ABI with
-//! libloading, and wraps instances with a logger that records every message.
+//! Support for the FMI tests: loads the built `libplant_fmu.so` through the C ABI, and
+//! wraps instances with a logger that records every message.
 //!
-//! The logger is the C function `fmi_test_logger` (tests/plant/fmi_support/logger.c, linked into
-//! the integration tests by build.rs): it formats the variadic message with `vsnprintf`, as
-//! an importer does, and hands it to the [`Sink`] that the instance's `componentEnvironment`
-//! points to, so every instance has its own log.
+//! The library is loaded, and each instance's log kept, by `test_support::c_abi` (fmi-import's
+//! raw layer and logger), so every instance has its own log.
 #![allow(dead_code)] // each test file uses a different part of the support module
 
+use fmi_import::raw::{Functions, Library};
 use fmi_sys::fmi2::*;
-use libloading::Library;
-use std::ffi::{c_char, c_int, c_void, CStr, CString};
+use std::ffi::{CStr, CString};
 use std::path::PathBuf;
 use std::ptr;
-use std::sync::{Mutex, OnceLock};
+use std::sync::OnceLock;
 
-/// fmi2OK.
-pub const OK: fmi2Status = fmi2Status_fmi2OK;
-/// fmi2Discard.
-pub const DISCARD: fmi2Status = fmi2Status_fmi2Discard;
-/// fmi2Error.
-pub const ERROR: fmi2Status = fmi2Status_fmi2Error;
-/// fmi2Fatal.
-pub const FATAL: fmi2Status = fmi2Status_fmi2Fatal;
-
-extern "C" {
-    fn fmi_test_logger(
-        env: fmi2ComponentEnvironment,
-        instance_name: fmi2String,
-        status: fmi2Status,
-        category: fmi2String,
-        format: fmi2String,
-        ...
-    );
-}
-
-macro_rules! api {
-    ($($field:ident: $ty:ident = $symbol:literal,)*) => {
-        /// The 34 FMI functions resolved from the shared library.
-        pub struct Api {
-            _library: Library,
-            $(
-                #[doc = $symbol]
-                pub $field: $ty,
-            )*
-        }
-
-        impl Api {
-            fn load(path: &PathBuf) -> Self {
-                // SAFETY: loading the crate's own cdylib, whose initialisers are Rust's.
-                let library = unsafe { Library::new(path) }
-                    .unwrap_or_else(|e| panic!("cannot load {}: {e}", path.display()));
-                $(
-                    // SAFETY: the symbol is an FMI function of exactly this type (checked at
-                    // compile time in the library).
-                    let $field: $ty = unsafe {
-                        *library
-                            .get::<$ty>(concat!($symbol, "\0").as_bytes())
-                            .unwrap_or_else(|e| panic!("{} missing: {e}", $symbol))
-                    };
-                    assert!($field.is_some(), "{} is NULL", $symbol);
-                )*
-                Self { _library: library, $($field,)* }
-            }
-        }
-    };
-}
-
-api! {
-    get_types_platform: fmi2GetTypesPlatformTYPE = "fmi2GetTypesPlatform",
-    get_version: fmi2GetVersionTYPE = "fmi2GetVersion",
-    set_debug_logging: fmi2SetDebugLoggingTYPE = "fmi2SetDebugLogging",
-    instantiate: fmi2InstantiateTYPE = "fmi2Instantiate",
-    free_instance: fmi2FreeInstanceTYPE = "fmi2FreeInstance",
-    setup_experiment: fmi2SetupExperimentTYPE = "fmi2SetupExperiment",
-    enter_initialization_mode: fmi2EnterInitializationModeTYPE = "fmi2EnterInitializationMode",
-    exit_initialization_mode: fmi2ExitInitializationModeTYPE = "fmi2ExitInitializationMode",
-    terminate: fmi2TerminateTYPE = "fmi2Terminate",
-    reset: fmi2ResetTYPE = "fmi2Reset",
-    get_real: fmi2GetRealTYPE = "fmi2GetReal",
-    get_integer: fmi2GetIntegerTYPE = "fmi2GetInteger",
-    get_boolean: fmi2GetBooleanTYPE = "fmi2GetBoolean",
-    get_string: fmi2GetStringTYPE = "fmi2GetString",
-    set_real: fmi2SetRealTYPE = "fmi2SetReal",
-    set_integer: fmi2SetIntegerTYPE = "fmi2SetInteger",
-    set_boolean: fmi2SetBooleanTYPE = "fmi2SetBoolean",
-    set_string: fmi2SetStringTYPE = "fmi2SetString",
-    get_fmu_state: fmi2GetFMUstateTYPE = "fmi2GetFMUstate",
-    set_fmu_state: fmi2SetFMUstateTYPE = "fmi2SetFMUstate",
-    free_fmu_state: fmi2FreeFMUstateTYPE = "fmi2FreeFMUstate",
-    serialized_fmu_state_size: fmi2SerializedFMUstateSizeTYPE = "fmi2SerializedFMUstateSize",
-    serialize_fmu_state: fmi2SerializeFMUstateTYPE = "fmi2SerializeFMUstate",
-    deserialize_fmu_state: fmi2DeSerializeFMUstateTYPE = "fmi2DeSerializeFMUstate",
-    get_directional_derivative: fmi2GetDirectionalDerivativeTYPE = "fmi2GetDirectionalDerivative",
-    set_real_input_derivatives: fmi2SetRealInputDerivativesTYPE = "fmi2SetRealInputDerivatives",
-    get_real_output_derivatives: fmi2GetRealOutputDerivativesTYPE = "fmi2GetRealOutputDerivatives",
-    do_step: fmi2DoStepTYPE = "fmi2DoStep",
-    cancel_step: fmi2CancelStepTYPE = "fmi2CancelStep",
-    get_status: fmi2GetStatusTYPE = "fmi2GetStatus",
-    get_real_status: fmi2GetRealStatusTYPE = "fmi2GetRealStatus",
-    get_integer_status: fmi2GetIntegerStatusTYPE = "fmi2GetIntegerStatus",
-    get_boolean_status: fmi2GetBooleanStatusTYPE = "fmi2GetBooleanStatus",
-    get_string_status: fmi2GetStringStatusTYPE = "fmi2GetStringStatus",
-}
+pub use test_support::c_abi::{LogEntry, Sink, DISCARD, ERROR, FATAL, OK};
 
 /// Path of the cdylib cargo built for this test run: `target/<profile>/deps/libplant_fmu.so`,
 /// next to the test executable (cargo builds the library with all its crate types for the
@@ -120,92 +31,12 @@ pub fn library_path() -> PathBuf {
     path
 }
 
-/// The library, loaded once per test process and never unloaded.
-pub fn api() -> &'static Api {
-    static API: OnceLock<Api> = OnceLock::new();
-    API.get_or_init(|| Api::load(&library_path()))
-}
-
-/// One message received by the logger.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct LogEntry {
-    /// `instanceName` argument.
-    pub instance: String,
-    /// `status` argument.
-    pub status: fmi2Status,
-    /// `category` argument.
-    pub category: String,
-    /// The formatted message.
-    pub message: String,
-}
-
-/// Per-instance log, reached through `componentEnvironment`. `#[repr(C)]` with the callback
-/// first, as logger.c expects.
-#[repr(C)]
-pub struct Sink {
-    callback: extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char),
-    entries: Mutex<Vec<LogEntry>>,
-}
-
-fn text(p: *const c_char) -> String {
-    if p.is_null() {
-        "<NULL>".to_owned()
-    } else {
-        // SAFETY: the FMU passes NUL-terminated strings (checked by the tests' expectations).
-        unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
-    }
-}
-
-extern "C" fn record(
-    env: *mut c_void,
-    instance: *const c_char,
-    status: c_int,
-    category: *const c_char,
-    message: *const c_char,
-) {
-    // SAFETY: env is the Box<Sink> of the instance, alive until after fmi2FreeInstance.
-    let sink = unsafe { &*env.cast::<Sink>() };
-    let entry = LogEntry {
-        instance: text(instance),
-        status: status as fmi2Status,
-        category: text(category),
-        message: text(message),
-    };
-    sink.entries
-        .lock()
-        .unwrap_or_else(|p| p.into_inner())
-        .push(entry);
-}
-
-impl Sink {
-    /// An empty log.
-    pub fn new() -> Box<Self> {
-        Box::new(Self {
-            callback: record,
-            entries: Mutex::new(Vec::new()),
-        })
-    }
-
-    /// Everything logged so far.
-    pub fn entries(&self) -> Vec<LogEntry> {
-        self.entries.lock().unwrap().clone()
-    }
-
-    /// Removes and returns everything logged so far.
-    pub fn take(&self) -> Vec<LogEntry> {
-        std::mem::take(&mut *self.entries.lock().unwrap())
-    }
-
-    /// The callbacks for `fmi2Instantiate` with this sink as environment.
-    pub fn callbacks(&self) -> Box<fmi2CallbackFunctions> {
-        Box::new(fmi2CallbackFunctions {
-            logger: Some(fmi_test_logger),
-            allocateMemory: None,
-            freeMemory: None,
-            stepFinished: None,
-            componentEnvironment: (self as *const Sink).cast_mut().cast(),
-        })
-    }
+/// The library's functions; the library is loaded once per test process and never unloaded.
+pub fn api() -> &'static Functions {
+    static LIBRARY: OnceLock<Library> = OnceLock::new();
+    LIBRARY
+        .get_or_init(|| test_support::c_abi::load(&library_path()))
+        .functions()
 }
 
 /// The model GUID, from the generated model description.
@@ -251,7 +82,7 @@ pub fn try_instantiate(
     let callbacks = sink.callbacks();
     // SAFETY: all pointers are valid C strings or NULL and the callbacks outlive the call.
     let c = unsafe {
-        (api().instantiate.unwrap())(
+        (api().instantiate)(
             name.map_or(ptr::null(), CStr::as_ptr),
             fmu_type,
             guid.map_or(ptr::null(), CStr::as_ptr),
@@ -307,31 +138,31 @@ impl Inst {
     /// `fmi2SetupExperiment` without tolerance and stop time.
     pub fn setup_experiment(&self, start: f64) -> fmi2Status {
         // SAFETY: valid component.
-        unsafe { (api().setup_experiment.unwrap())(self.c, 0, 0.0, start, 0, 0.0) }
+        unsafe { (api().setup_experiment)(self.c, 0, 0.0, start, 0, 0.0) }
     }
 
     /// `fmi2EnterInitializationMode`.
     pub fn enter_initialization_mode(&self) -> fmi2Status {
         // SAFETY: valid component.
-        unsafe { (api().enter_initialization_mode.unwrap())(self.c) }
+        unsafe { (api().enter_initialization_mode)(self.c) }
     }
 
     /// `fmi2ExitInitializationMode`.
     pub fn exit_initialization_mode(&self) -> fmi2Status {
         // SAFETY: valid component.
-        unsafe { (api().exit_initialization_mode.unwrap())(self.c) }
+        unsafe { (api().exit_initialization_mode)(self.c) }
     }
 
     /// `fmi2Terminate`.
     pub fn terminate(&self) -> fmi2Status {
         // SAFETY: valid component.
-        unsafe { (api().terminate.unwrap())(self.c) }
+        unsafe { (api().terminate)(self.c) }
     }
 
     /// `fmi2Reset`.
     pub fn reset(&self) -> fmi2Status {
         // SAFETY: valid component.
-        unsafe { (api().reset.unwrap())(self.c) }
+        unsafe { (api().reset)(self.c) }
     }
 
     /// `fmi2SetReal` of `names` to `values`.
@@ -344,14 +175,14 @@ impl Inst {
     pub fn set_real_vr(&self, vrs: &[u32], values: &[f64]) -> fmi2Status {
         assert_eq!(vrs.len(), values.len());
         // SAFETY: arrays of nvr elements.
-        unsafe { (api().set_real.unwrap())(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
+        unsafe { (api().set_real)(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
     }
 
     /// `fmi2SetInteger` of `names` to `values`.
     pub fn set_integer(&self, names: &[&str], values: &[i32]) -> fmi2Status {
         let vrs: Vec<u32> = names.iter().map(|n| vr(n)).collect();
         // SAFETY: arrays of nvr elements.
-        unsafe { (api().set_integer.unwrap())(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
+        unsafe { (api().set_integer)(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
     }
 
     /// `fmi2SetBoolean` of `names` to `values`.
@@ -359,7 +190,7 @@ impl Inst {
         let vrs: Vec<u32> = names.iter().map(|n| vr(n)).collect();
         let values: Vec<fmi2Boolean> = values.iter().map(|&b| i32::from(b)).collect();
         // SAFETY: arrays of nvr elements.
-        unsafe { (api().set_boolean.unwrap())(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
+        unsafe { (api().set_boolean)(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
     }
 
     /// `fmi2GetReal` of `names`.
@@ -372,9 +203,8 @@ impl Inst {
     pub fn get_real_vr(&self, vrs: &[u32]) -> (fmi2Status, Vec<f64>) {
         let mut values = vec![f64::NAN; vrs.len()];
         // SAFETY: arrays of nvr elements.
-        let status = unsafe {
-            (api().get_real.unwrap())(self.c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr())
-        };
+        let status =
+            unsafe { (api().get_real)(self.c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr()) };
         (status, values)
     }
 
@@ -383,9 +213,8 @@ impl Inst {
         let vrs: Vec<u32> = names.iter().map(|n| vr(n)).collect();
         let mut values = vec![i32::MIN; vrs.len()];
         // SAFETY: arrays of nvr elements.
-        let status = unsafe {
-            (api().get_integer.unwrap())(self.c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr())
-        };
+        let status =
+            unsafe { (api().get_integer)(self.c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr()) };
         (status, values)
     }
 
@@ -394,52 +223,49 @@ impl Inst {
         let vrs: Vec<u32> = names.iter().map(|n| vr(n)).collect();
         let mut values = vec![-1; vrs.len()];
         // SAFETY: arrays of nvr elements.
-        let status = unsafe {
-            (api().get_boolean.unwrap())(self.c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr())
-        };
+        let status =
+            unsafe { (api().get_boolean)(self.c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr()) };
         (status, values)
     }
 
     /// `fmi2DoStep`.
     pub fn do_step(&self, t: f64, h: f64) -> fmi2Status {
         // SAFETY: valid component.
-        unsafe { (api().do_step.unwrap())(self.c, t, h, 0) }
+        unsafe { (api().do_step)(self.c, t, h, 0) }
     }
 
     /// `fmi2GetFMUstate` into a new state.
     pub fn get_state(&self) -> (fmi2Status, fmi2FMUstate) {
         let mut state: fmi2FMUstate = ptr::null_mut();
         // SAFETY: pointer to a local.
-        let status = unsafe { (api().get_fmu_state.unwrap())(self.c, &mut state) };
+        let status = unsafe { (api().get_fmu_state)(self.c, &mut state) };
         (status, state)
     }
 
     /// `fmi2SetFMUstate`.
     pub fn set_state(&self, state: fmi2FMUstate) -> fmi2Status {
         // SAFETY: valid component; the state handle is opaque.
-        unsafe { (api().set_fmu_state.unwrap())(self.c, state) }
+        unsafe { (api().set_fmu_state)(self.c, state) }
     }
 
     /// `fmi2FreeFMUstate`.
     pub fn free_state(&self, state: &mut fmi2FMUstate) -> fmi2Status {
         // SAFETY: pointer to the caller's handle.
-        unsafe { (api().free_fmu_state.unwrap())(self.c, state) }
+        unsafe { (api().free_fmu_state)(self.c, state) }
     }
 
     /// `fmi2SerializedFMUstateSize` and `fmi2SerializeFMUstate`.
     pub fn serialize(&self, state: fmi2FMUstate) -> (fmi2Status, Vec<u8>) {
         let mut size = 0usize;
         // SAFETY: pointer to a local.
-        let status =
-            unsafe { (api().serialized_fmu_state_size.unwrap())(self.c, state, &mut size) };
+        let status = unsafe { (api().serialized_fmu_state_size)(self.c, state, &mut size) };
         if status != OK {
             return (status, Vec::new());
         }
         let mut bytes = vec![0u8; size];
         // SAFETY: buffer of `size` bytes.
-        let status = unsafe {
-            (api().serialize_fmu_state.unwrap())(self.c, state, bytes.as_mut_ptr().cast(), size)
-        };
+        let status =
+            unsafe { (api().serialize_fmu_state)(self.c, state, bytes.as_mut_ptr().cast(), size) };
         (status, bytes)
     }
 
@@ -448,12 +274,7 @@ impl Inst {
         let mut state: fmi2FMUstate = ptr::null_mut();
         // SAFETY: buffer of bytes.len() bytes, pointer to a local.
         let status = unsafe {
-            (api().deserialize_fmu_state.unwrap())(
-                self.c,
-                bytes.as_ptr().cast(),
-                bytes.len(),
-                &mut state,
-            )
+            (api().deserialize_fmu_state)(self.c, bytes.as_ptr().cast(), bytes.len(), &mut state)
         };
         (status, state)
     }
@@ -472,7 +293,7 @@ impl Inst {
 impl Drop for Inst {
     fn drop(&mut self) {
         // SAFETY: the component came from fmi2Instantiate and is freed once.
-        unsafe { (api().free_instance.unwrap())(self.c) }
+        unsafe { (api().free_instance)(self.c) }
     }
 }
 
