@@ -14,17 +14,22 @@ mod util;
 use anyhow::{bail, Context, Result};
 use std::process::ExitCode;
 
-/// The usage text; `{fuzz_targets}` is replaced by [`fuzz::names`].
+/// The usage text; `{fuzz_targets}` is replaced by [`fuzz::names`], `{test_stages}` by
+/// [`test::stage_names`].
 const USAGE: &str = "\
 usage: cargo xtask <command>
 
 commands:
-  setup            install what is missing: libclang-dev, fonts-dejavu-core and python3-venv
-                   through apt-get, and the pinned Python venv .venv/ (tests/requirements.txt)
+  setup            install what is missing: libclang-dev, fonts-dejavu-core, python3-venv,
+                   slurm-wlm and munge through apt-get, and the pinned Python venv .venv/
+                   (tests/requirements.txt)
   fmu              build the release plant and controller libraries and write
                    <target>/fmu/TwoLinkArm.fmu and <target>/fmu/IlcController.fmu
-  test             setup, cargo fmt --check, clippy -D warnings, fmu, cargo test --release,
-                   then the FMPy tests (pytest tests/python); stops at the first failure
+  test [--only STAGE]
+                   setup, cargo fmt --check, clippy -D warnings, fmu, cargo test --release,
+                   the Slurm tests on a local cluster, then the FMPy tests (pytest
+                   tests/python); stops at the first failure; --only runs one stage:
+                   {test_stages}
   demo [--trials N]
                    build the FMU and cosim, run ILC for the paper's two friction cases into
                    results/ and print the errors of trials 1, 10, 50, 100 (N defaults to 100)
@@ -37,7 +42,9 @@ commands:
 ";
 
 fn usage() -> String {
-    USAGE.replace("{fuzz_targets}", &fuzz::names())
+    USAGE
+        .replace("{fuzz_targets}", &fuzz::names())
+        .replace("{test_stages}", &test::stage_names().join(", "))
 }
 
 /// A parsed command line.
@@ -45,7 +52,8 @@ fn usage() -> String {
 enum Task {
     Setup,
     Fmu,
-    Test,
+    /// `test`, or `test --only STAGE`.
+    Test(Option<String>),
     Demo(demo::Options),
     Fuzz(fuzz::Options),
     Bench(bench::Options),
@@ -64,7 +72,18 @@ fn parse(args: &[String]) -> Result<Task> {
     match command {
         "setup" => no_options(Task::Setup),
         "fmu" => no_options(Task::Fmu),
-        "test" => no_options(Task::Test),
+        "test" => match rest {
+            [] => Ok(Task::Test(None)),
+            [flag, more @ ..] if flag == "--only" => match more {
+                [] => bail!("--only needs a stage name"),
+                [stage] => {
+                    test::check_stage(stage)?;
+                    Ok(Task::Test(Some(stage.clone())))
+                }
+                [_, extra, ..] => bail!("test: unknown argument `{extra}`"),
+            },
+            [extra, ..] => bail!("test: unknown argument `{extra}` (test takes --only STAGE)"),
+        },
         "demo" => {
             let mut options = demo::Options::default();
             let mut it = rest.iter();
@@ -100,7 +119,7 @@ fn run(task: Task) -> Result<()> {
         Task::Fmu => fmu::build(&ws)
             .and_then(|_| controller_fmu::build(&ws))
             .map(drop),
-        Task::Test => test::run(&ws),
+        Task::Test(only) => test::run(&ws, only.as_deref()),
         Task::Demo(options) => demo::run(&ws, options),
         Task::Fuzz(options) => fuzz::run(&ws, &options),
         Task::Bench(options) => bench::run(&ws, options),
@@ -138,12 +157,13 @@ mod tests {
     }
 
     #[test]
-    fn the_usage_names_every_fuzz_target() {
+    fn the_usage_names_every_fuzz_target_and_test_stage() {
         let text = usage();
         assert!(!text.contains('{'), "a placeholder is left: {text}");
         for (name, _) in fuzz::TARGETS {
             assert!(text.contains(name), "{name} missing from the usage");
         }
+        assert!(text.contains("setup, fmt, clippy, fmu, build, cargo test, slurm, pytest"));
     }
 
     #[test]
@@ -151,7 +171,11 @@ mod tests {
         assert_eq!(parse(&args("")).unwrap(), Task::Help);
         assert_eq!(parse(&args("setup")).unwrap(), Task::Setup);
         assert_eq!(parse(&args("fmu")).unwrap(), Task::Fmu);
-        assert_eq!(parse(&args("test")).unwrap(), Task::Test);
+        assert_eq!(parse(&args("test")).unwrap(), Task::Test(None));
+        assert_eq!(
+            parse(&args("test --only slurm")).unwrap(),
+            Task::Test(Some("slurm".into()))
+        );
         assert_eq!(
             parse(&args("demo")).unwrap(),
             Task::Demo(demo::Options { trials: 100 })
@@ -166,7 +190,13 @@ mod tests {
     fn bad_command_lines_are_named() {
         for (line, expected) in [
             ("benchmark", "unknown command `benchmark`"),
-            ("test --fast", "`test` takes no arguments, got `--fast`"),
+            ("test --fast", "test: unknown argument `--fast`"),
+            ("test --only", "--only needs a stage name"),
+            (
+                "test --only lint",
+                "--only lint: no such stage (the stages: setup, fmt,",
+            ),
+            ("test --only slurm x", "test: unknown argument `x`"),
             ("demo --trials", "--trials needs a value"),
             ("demo --trials 0", "--trials 0: expected a positive integer"),
             ("demo --trials x", "--trials x: expected a positive integer"),

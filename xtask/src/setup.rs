@@ -1,7 +1,9 @@
 //! `cargo xtask setup`: installs what the build and the tests need, idempotently.
 //!
 //! - Debian packages through `apt-get` when missing: `libclang-dev` (bindgen in `fmi-sys`),
-//!   `fonts-dejavu-core` (the font the plots render with, [`FONT_PATH`]) and `python3-venv`.
+//!   `fonts-dejavu-core` (the font the plots render with, [`FONT_PATH`]), `python3-venv`,
+//!   and `slurm-wlm` with `munge` (the local Slurm cluster of the `slurm` test stage,
+//!   `scripts/slurm/start-local-cluster.sh`).
 //! - A Python venv at `.venv/` with the exact versions pinned in [`REQUIREMENTS`]. It is
 //!   rebuilt from scratch only when that file differs from the copy stored in the venv.
 
@@ -42,7 +44,7 @@ struct SystemNeed {
     present: fn() -> bool,
 }
 
-const SYSTEM_NEEDS: [SystemNeed; 3] = [
+const SYSTEM_NEEDS: [SystemNeed; 5] = [
     SystemNeed {
         package: "libclang-dev",
         why: "bindgen in the fmi-sys build script loads libclang",
@@ -58,12 +60,37 @@ const SYSTEM_NEEDS: [SystemNeed; 3] = [
         why: "the FMPy tests run in a venv made by `python3 -m venv`",
         present: python_venv_present,
     },
+    SystemNeed {
+        package: "slurm-wlm",
+        why: "the slurm test stage runs a local cluster (slurmctld, slurmd; sbatch, squeue, ...)",
+        present: || programs_present(&SLURM_PROGRAMS),
+    },
+    SystemNeed {
+        package: "munge",
+        why: "the local Slurm cluster authenticates with munged",
+        present: || programs_present(&MUNGE_PROGRAMS),
+    },
 ];
+
+/// What `scripts/slurm/start-local-cluster.sh` and the Slurm tests run from `slurm-wlm`.
+const SLURM_PROGRAMS: [&str; 7] = [
+    "slurmctld",
+    "slurmd",
+    "sbatch",
+    "squeue",
+    "scancel",
+    "scontrol",
+    "sinfo",
+];
+/// What the start script runs from `munge`.
+const MUNGE_PROGRAMS: [&str; 4] = ["munged", "mungekey", "munge", "unmunge"];
 
 fn ensure_system_packages() -> Result<()> {
     let missing: Vec<&SystemNeed> = SYSTEM_NEEDS.iter().filter(|n| !(n.present)()).collect();
     if missing.is_empty() {
-        eprintln!("setup: system packages present (libclang, DejaVu font, python3 venv)");
+        eprintln!(
+            "setup: system packages present (libclang, DejaVu font, python3 venv, slurm, munge)"
+        );
         return Ok(());
     }
     let packages: Vec<&str> = missing.iter().map(|n| n.package).collect();
@@ -174,6 +201,23 @@ fn font_present() -> bool {
     Path::new(FONT_PATH).is_file()
 }
 
+/// Whether every one of `programs` is an executable file in a directory of `$PATH` or in
+/// `/usr/sbin` and `/sbin` (where Debian puts the daemons, outside a user's usual `PATH`).
+fn programs_present(programs: &[&str]) -> bool {
+    let mut dirs: Vec<PathBuf> = std::env::var_os("PATH")
+        .map(|path| std::env::split_paths(&path).collect())
+        .unwrap_or_default();
+    dirs.extend(["/usr/sbin", "/sbin"].iter().map(PathBuf::from));
+    programs
+        .iter()
+        .all(|program| dirs.iter().any(|dir| is_executable(&dir.join(program))))
+}
+
+fn is_executable(path: &Path) -> bool {
+    use std::os::unix::fs::PermissionsExt;
+    fs::metadata(path).is_ok_and(|m| m.is_file() && m.permissions().mode() & 0o111 != 0)
+}
+
 fn python_venv_present() -> bool {
     util::succeeds(Command::new("python3").args(["-c", "import venv, ensurepip"]))
 }
@@ -273,6 +317,20 @@ mod tests {
         ] {
             assert!(!is_dev_libclang(no), "{no}");
         }
+    }
+
+    #[test]
+    fn programs_are_found_on_the_path_and_in_sbin() {
+        assert!(programs_present(&["sh"]), "sh is on every PATH");
+        assert!(!programs_present(&["sh", "no-such-program-ilcosim"]));
+        let dir = Scratch::new();
+        let file = dir.path().join("plain.txt");
+        fs::write(&file, "").unwrap();
+        assert!(!is_executable(&file), "not executable");
+        use std::os::unix::fs::PermissionsExt;
+        fs::set_permissions(&file, fs::Permissions::from_mode(0o755)).unwrap();
+        assert!(is_executable(&file));
+        assert!(!is_executable(dir.path()), "a directory is no program");
     }
 
     #[test]

@@ -1,5 +1,6 @@
-//! `cargo xtask test`: set-up, formatting, lints, the FMU, the Rust tests and the FMPy tests,
-//! in that order, stopping at the first stage that fails.
+//! `cargo xtask test`: set-up, formatting, lints, the FMU, the Rust tests, the Slurm tests
+//! and the FMPy tests, in that order, stopping at the first stage that fails.
+//! `cargo xtask test --only STAGE` runs one stage alone.
 //!
 //! The Rust tests run with `--release`: the FMU and the `cosim` binary are release builds
 //! anyway, and the physics-heavy tests run many times faster than in a debug build. The
@@ -7,10 +8,15 @@
 //! tests (`build` stage, `--no-run`): a separate `cargo build -p cosim` resolves the
 //! dependencies' features for cosim alone, without the test dependencies', and so compiled
 //! most of the dependency tree a second time.
+//!
+//! The `slurm` stage starts a throwaway single-node Slurm cluster under `<target>/slurm`
+//! (`scripts/slurm/start-local-cluster.sh`), runs cosim's `sweep_slurm` tests against it
+//! with `ILCOSIM_SLURM=1` (so that they fail, not skip, when the cluster does not answer)
+//! and stops the cluster again whether the tests passed or not.
 
 use crate::util::{self, Workspace};
 use crate::{controller_fmu, fmu, setup};
-use anyhow::{Context, Result};
+use anyhow::{bail, Context, Result};
 use std::path::PathBuf;
 use std::process::Command;
 use std::time::{Duration, Instant};
@@ -46,7 +52,7 @@ impl TestEnv {
 /// A stage's name and what it runs.
 type Stage = (&'static str, fn(&Workspace, &mut TestEnv) -> Result<()>);
 
-const STAGES: [Stage; 7] = [
+const STAGES: [Stage; 8] = [
     ("setup", |ws, env| {
         env.python = Some(setup::run(ws)?.python);
         Ok(())
@@ -85,6 +91,12 @@ const STAGES: [Stage; 7] = [
         env.apply(&mut cmd);
         util::run(&mut cmd)
     }),
+    ("slurm", |ws, env| {
+        // `--workspace` resolves features as the build stage did, so nothing is rebuilt.
+        let mut cmd = ws.cargo(["test", "--workspace", "--release", "--test", "sweep_slurm"]);
+        env.apply(&mut cmd);
+        with_local_cluster(ws, &mut cmd)
+    }),
     ("pytest", |ws, env| {
         let python = env
             .python
@@ -98,27 +110,83 @@ const STAGES: [Stage; 7] = [
     }),
 ];
 
-/// Runs every stage; prints one summary line per stage and fails at the first failing stage.
-pub fn run(ws: &Workspace) -> Result<()> {
+/// The start and stop scripts of the local Slurm cluster, relative to the workspace root.
+const START_CLUSTER: &str = "scripts/slurm/start-local-cluster.sh";
+const STOP_CLUSTER: &str = "scripts/slurm/stop-local-cluster.sh";
+
+/// Runs `tests` against a local Slurm cluster started for it under `<target>/slurm`, with
+/// `SLURM_CONF` and `ILCOSIM_SLURM=1` set; the cluster is stopped afterwards in every case.
+/// The tests' failure comes first, then a failure to stop.
+fn with_local_cluster(ws: &Workspace, tests: &mut Command) -> Result<()> {
+    let dir = ws.target_dir.join("slurm");
+    let script = |name: &str| {
+        let mut cmd = Command::new(ws.root.join(name));
+        cmd.arg(&dir).current_dir(&ws.root);
+        cmd
+    };
+    let started = util::run(&mut script(START_CLUSTER));
+    let tested = started.and_then(|()| {
+        tests
+            .env("SLURM_CONF", dir.join("slurm.conf"))
+            .env("ILCOSIM_SLURM", "1");
+        util::run(tests)
+    });
+    let stopped = util::run(&mut script(STOP_CLUSTER));
+    tested.and(stopped)
+}
+
+/// The stages to run: all, or only the one named `only`.
+fn selected(only: Option<&str>) -> Result<Vec<Stage>> {
+    match only {
+        None => Ok(STAGES.to_vec()),
+        Some(name) => match STAGES.iter().find(|(stage, _)| *stage == name) {
+            Some(stage) => Ok(vec![*stage]),
+            None => bail!(
+                "--only {name}: no such stage (the stages: {})",
+                stage_names().join(", ")
+            ),
+        },
+    }
+}
+
+/// The names of the stages, in the order they run.
+pub fn stage_names() -> Vec<&'static str> {
+    STAGES.iter().map(|(name, _)| *name).collect()
+}
+
+/// Checks `--only NAME` when the command line is parsed.
+pub fn check_stage(name: &str) -> Result<()> {
+    selected(Some(name)).map(drop)
+}
+
+/// Runs the stages (every one, or only `only`); prints one summary line per stage and fails
+/// at the first failing stage.
+pub fn run(ws: &Workspace, only: Option<&str>) -> Result<()> {
+    let stages = selected(only)?;
     let mut env = TestEnv::default();
     let mut done: Vec<(&str, Duration)> = Vec::new();
     let started = Instant::now();
-    for (name, stage) in STAGES {
+    for &(name, stage) in &stages {
         eprintln!("==> xtask test: {name}");
         let t0 = Instant::now();
         let result = stage(ws, &mut env);
         let took = t0.elapsed();
         if let Err(err) = result {
-            print_summary(&done, Some((name, took)), started.elapsed());
+            print_summary(&stages, &done, Some((name, took)), started.elapsed());
             return Err(err.context(format!("stage `{name}` FAILED")));
         }
         done.push((name, took));
     }
-    print_summary(&done, None, started.elapsed());
+    print_summary(&stages, &done, None, started.elapsed());
     Ok(())
 }
 
-fn print_summary(passed: &[(&str, Duration)], failed: Option<(&str, Duration)>, total: Duration) {
+fn print_summary(
+    stages: &[Stage],
+    passed: &[(&str, Duration)],
+    failed: Option<(&str, Duration)>,
+    total: Duration,
+) {
     eprintln!("==> xtask test summary");
     for (name, took) in passed {
         eprintln!("  {name:<14} ok      {:>7.1} s", took.as_secs_f64());
@@ -126,7 +194,7 @@ fn print_summary(passed: &[(&str, Duration)], failed: Option<(&str, Duration)>, 
     if let Some((name, took)) = failed {
         eprintln!("  {name:<14} FAILED  {:>7.1} s", took.as_secs_f64());
     }
-    let skipped = STAGES
+    let skipped = stages
         .iter()
         .skip(passed.len() + usize::from(failed.is_some()));
     for (name, _) in skipped.clone() {
