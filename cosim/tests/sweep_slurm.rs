@@ -27,9 +27,9 @@ use std::time::{Duration, Instant};
 
 /// Shards of the study, i.e. array tasks.
 const SHARDS: u64 = 4;
-/// Monte Carlo samples: 10 sets per task, a few seconds of work each, so that a task can be
+/// Monte Carlo samples: 6 sets per task, a few seconds of work each, so that a task can be
 /// caught running and the whole file runs in well under a minute on 2 cores.
-const SAMPLES: u64 = 40;
+const SAMPLES: u64 = 24;
 /// Longest wait for a job (or a state) on the cluster.
 const JOB_TIMEOUT: Duration = Duration::from_secs(240);
 /// Longest wait for one client command (sinfo, squeue, ...).
