@@ -10,6 +10,7 @@ mod reliability_multi_fmu;
 mod reliability_threads;
 mod sweep_cli;
 mod sweep_runs;
+mod sweep_slurm;
 mod system_checks;
 mod system_cli;
 mod system_fixtures;
