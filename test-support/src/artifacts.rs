@@ -11,12 +11,19 @@ pub fn workspace_root() -> PathBuf {
         .to_owned()
 }
 
+/// Where TwoLinkArm.fmu is: `ILCOSIM_FMU` when set and not empty, else
+/// `target/fmu/TwoLinkArm.fmu` (which need not exist).
+pub fn two_link_arm_path() -> PathBuf {
+    std::env::var_os("ILCOSIM_FMU")
+        .filter(|p| !p.is_empty())
+        .map(PathBuf::from)
+        .unwrap_or_else(|| workspace_root().join("target/fmu/TwoLinkArm.fmu"))
+}
+
 /// TwoLinkArm.fmu from `ILCOSIM_FMU` or `target/fmu/TwoLinkArm.fmu`, or `None` (with the
 /// reason printed) if it has not been built.
 pub fn two_link_arm(test: &str) -> Option<PathBuf> {
-    let path = std::env::var_os("ILCOSIM_FMU")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| workspace_root().join("target/fmu/TwoLinkArm.fmu"));
+    let path = two_link_arm_path();
     if path.is_file() {
         Some(path)
     } else {

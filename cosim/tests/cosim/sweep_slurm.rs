@@ -80,12 +80,7 @@ struct Setup {
 }
 
 fn setup(test: &str) -> Option<Setup> {
-    let fmu = std::env::var_os("ILCOSIM_FMU")
-        .filter(|p| !p.is_empty())
-        .map(PathBuf::from)
-        .unwrap_or_else(|| {
-            Path::new(env!("CARGO_MANIFEST_DIR")).join("../target/fmu/TwoLinkArm.fmu")
-        });
+    let fmu = test_support::artifacts::two_link_arm_path();
     if !fmu.is_file() {
         return unavailable(
             test,
