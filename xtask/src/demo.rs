@@ -1,10 +1,11 @@
 //! `cargo xtask demo`: the paper's two experiments. Builds the FMU and the `cosim` CLI, runs
 //! iterative learning control with Coulomb + viscous and with Stribeck friction into
 //! `results/<case>/`, and prints the tracking error of trials 1, 10, 50 and 100 and how much
-//! learning reduced it.
+//! learning reduced it. On a fresh machine it first installs, as `cargo xtask setup` does,
+//! the Debian packages the build and the plots need ([`setup::ensure_build_packages`]).
 
-use crate::fmu;
 use crate::util::{self, Workspace};
+use crate::{fmu, setup};
 use anyhow::{bail, Context, Result};
 use std::fs;
 use std::path::Path;
@@ -29,6 +30,7 @@ impl Default for Options {
 
 /// Runs both cases and prints their error tables.
 pub fn run(ws: &Workspace, options: Options) -> Result<()> {
+    setup::ensure_build_packages()?;
     let fmu = fmu::build(ws)?;
     util::run(&mut ws.cargo(["build", "--release", "-p", "cosim", "--bin", "cosim"]))?;
     let cosim = ws.release_dir().join("cosim");

@@ -26,6 +26,7 @@ commands:
   test             setup, cargo fmt --check, clippy -D warnings, fmu, cargo test --release,
                    then the FMPy tests (pytest tests/python); stops at the first failure
   demo [--trials N]
+                   install what the build needs as setup does (libclang-dev, fonts-dejavu-core),
                    build the FMU and cosim, run ILC for the paper's two friction cases into
                    results/ and print the errors of trials 1, 10, 50, 100 (N defaults to 100)
   bench [--quick]  benchmarks (criterion, FMPy, scipy, cosim sweep) and one table of the

@@ -4,6 +4,10 @@
 //!   `fonts-dejavu-core` (the font the plots render with, [`FONT_PATH`]) and `python3-venv`.
 //! - A Python venv at `.venv/` with the exact versions pinned in [`REQUIREMENTS`]. It is
 //!   rebuilt from scratch only when that file differs from the copy stored in the venv.
+//!
+//! `cargo xtask demo` runs [`ensure_build_packages`], the part a build and the plots need
+//! (libclang and the font), with the same checks and the same `apt-get` call, so the demo
+//! works on a fresh machine before or after `setup`.
 
 use crate::util::{self, Workspace};
 use anyhow::{bail, Context, Result};
@@ -30,9 +34,24 @@ pub struct Ready {
 
 /// Installs every missing prerequisite and returns where the venv's Python is.
 pub fn run(ws: &Workspace) -> Result<Ready> {
-    ensure_system_packages()?;
+    ensure_system_packages(Scope::Tests)?;
     let python = ensure_venv(&ws.root)?;
     Ok(Ready { python })
+}
+
+/// Installs, when missing, the Debian packages that building the workspace and rendering
+/// its plots need (what `cargo xtask demo` needs), but not those of the Python tests.
+pub fn ensure_build_packages() -> Result<()> {
+    ensure_system_packages(Scope::Build)
+}
+
+/// Which commands a system package serves.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+enum Scope {
+    /// Building the workspace and running its binaries (the demo).
+    Build,
+    /// Additionally the Python tests (`setup`, `test`).
+    Tests,
 }
 
 /// A Debian package the project needs, with the check that tells whether it is present.
@@ -40,6 +59,8 @@ struct SystemNeed {
     package: &'static str,
     why: &'static str,
     present: fn() -> bool,
+    /// The narrowest scope that needs it: a `Build` need is also a `Tests` need.
+    scope: Scope,
 }
 
 const SYSTEM_NEEDS: [SystemNeed; 3] = [
@@ -47,23 +68,32 @@ const SYSTEM_NEEDS: [SystemNeed; 3] = [
         package: "libclang-dev",
         why: "bindgen in the fmi-sys build script loads libclang",
         present: libclang_present,
+        scope: Scope::Build,
     },
     SystemNeed {
         package: "fonts-dejavu-core",
         why: "plots render text with /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
         present: font_present,
+        scope: Scope::Build,
     },
     SystemNeed {
         package: "python3-venv",
         why: "the FMPy tests run in a venv made by `python3 -m venv`",
         present: python_venv_present,
+        scope: Scope::Tests,
     },
 ];
 
-fn ensure_system_packages() -> Result<()> {
-    let missing: Vec<&SystemNeed> = SYSTEM_NEEDS.iter().filter(|n| !(n.present)()).collect();
+/// The needs of `scope`, in [`SYSTEM_NEEDS`] order.
+fn needs(scope: Scope) -> impl Iterator<Item = &'static SystemNeed> {
+    SYSTEM_NEEDS.iter().filter(move |n| n.scope <= scope)
+}
+
+fn ensure_system_packages(scope: Scope) -> Result<()> {
+    let missing: Vec<&SystemNeed> = needs(scope).filter(|n| !(n.present)()).collect();
     if missing.is_empty() {
-        eprintln!("setup: system packages present (libclang, DejaVu font, python3 venv)");
+        let names: Vec<&str> = needs(scope).map(|n| n.package).collect();
+        eprintln!("setup: system packages present ({})", names.join(", "));
         return Ok(());
     }
     let packages: Vec<&str> = missing.iter().map(|n| n.package).collect();
@@ -273,6 +303,14 @@ mod tests {
         ] {
             assert!(!is_dev_libclang(no), "{no}");
         }
+    }
+
+    #[test]
+    fn the_demo_installs_the_build_needs_and_setup_all() {
+        let names = |scope| needs(scope).map(|n| n.package).collect::<Vec<_>>();
+        assert_eq!(names(Scope::Build), ["libclang-dev", "fonts-dejavu-core"]);
+        let all: Vec<&str> = SYSTEM_NEEDS.iter().map(|n| n.package).collect();
+        assert_eq!(names(Scope::Tests), all);
     }
 
     #[test]
