@@ -40,7 +40,9 @@ fn undated_description(guid: &str) -> ModelDescription {
         variable_naming_convention: VariableNamingConvention::Structured,
         co_simulation: Some(CoSimulation {
             model_identifier: MODEL_IDENTIFIER.to_owned(),
-            can_handle_variable_communication_step_size: true,
+            // Every step must end on the grid of the learned table, so the FMU cannot take
+            // the steps of any size that this flag promises.
+            can_handle_variable_communication_step_size: false,
             can_not_use_memory_management_functions: true,
             can_get_and_set_fmu_state: true,
             can_serialize_fmu_state: true,

@@ -18,9 +18,11 @@
 //! τ = [`controller::IlcController::step`]`(k, t_k, q, q̇)` =
 //! v(t_k) + q̈_d(t_k) + Kp (q_d(t_k) − q) + Kv (q̇_d(t_k) − q̇): the same call, with the same
 //! k and t_k, that `cosim ilc` makes at step k, so a trial of the FMU reproduces the `cosim
-//! ilc` trial that used this memory bit for bit. Communication steps may vary
-//! (`canHandleVariableCommunicationStepSize`) but must each end at such a t: `fmi2DoStep`
-//! refuses a step that ends off the grid or past t_N with fmi2Error, naming the time.
+//! ilc` trial that used this memory bit for bit. Communication steps must each end at such
+//! a t, so the FMU declares `canHandleVariableCommunicationStepSize="false"` (steps of
+//! several h still work): `fmi2DoStep` refuses a step that ends off the grid or past t_N
+//! with fmi2Error, naming the time, and leaves the instance as it was, so a master's cleanup
+//! (fmi2Terminate, fmi2FreeInstance) succeeds after the failed step.
 //!
 //! - [`variables`]: the variable table; [`description`]: modelDescription.xml and GUID;
 //! - [`resources`]: the `fmuResourceLocation` URI, the memory and trajectory files;

@@ -203,7 +203,9 @@ impl Model for IlcControllerModel {
 
     /// Nothing evolves between communication points; τ is computed from the inputs at the
     /// new time, which must be a grid point of the table (refused here, not at the next
-    /// fmi2GetReal, so that a step the controller cannot end is not reported as done).
+    /// fmi2GetReal, so that a step the controller cannot end is not reported as done). The
+    /// refusal is an fmi2Error that changes nothing ([`Failure::rejected`]): the instance
+    /// stays at its time, and fmi2Terminate and fmi2FreeInstance succeed after it.
     fn do_step(
         &mut self,
         time: f64,
@@ -215,7 +217,9 @@ impl Model for IlcControllerModel {
             .controller
             .as_ref()
             .ok_or_else(|| Failure::fatal("controller missing after initialization"))?;
-        grid_point(controller, time + h).map(|_| ())
+        grid_point(controller, time + h)
+            .map(|_| ())
+            .map_err(|f| Failure::rejected(f.message))
     }
 
     fn save(&self) -> Option<()> {

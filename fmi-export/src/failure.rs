@@ -7,6 +7,10 @@ pub enum Severity {
     Discard,
     /// fmi2Error: the instance goes to the error state.
     Error,
+    /// fmi2Error for a request refused before anything changed (a communication step the
+    /// model cannot take): the instance stays in its state, so a master's usual cleanup
+    /// after a failed call (fmi2Terminate, fmi2FreeInstance) succeeds.
+    Rejected,
     /// fmi2Fatal: the instance goes to the fatal state.
     Fatal,
 }
@@ -25,6 +29,14 @@ impl Failure {
     pub fn error(message: impl Into<String>) -> Self {
         Self {
             severity: Severity::Error,
+            message: message.into(),
+        }
+    }
+
+    /// An fmi2Error that leaves the instance's state as it was (see [`Severity::Rejected`]).
+    pub fn rejected(message: impl Into<String>) -> Self {
+        Self {
+            severity: Severity::Rejected,
             message: message.into(),
         }
     }

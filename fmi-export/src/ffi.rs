@@ -129,6 +129,10 @@ fn run<M: Model>(
             instance.records.push(Record::error(message));
             ERROR
         }
+        Severity::Rejected => {
+            instance.records.push(Record::error(message));
+            ERROR
+        }
         Severity::Fatal => {
             instance.set_state(State::Fatal);
             instance.records.push(Record::fatal(message));
