@@ -40,12 +40,16 @@
 //! Reading checks, in order: well-formed XML and the FMI 2.0 XSD (elements, their order,
 //! attributes and their types; errors carry line and column), then the FMI rules of
 //! [`ModelDescription::validate`] (errors carry the variable name and index or the element).
+//! [`ModelDescription::parse`] refuses any broken rule; [`ModelDescription::read`], what an
+//! importer uses, refuses only those that make a simulation impossible or unsafe and returns
+//! the others as [`Finding`]s (see [`Rule::severity`]).
 
 #![warn(missing_docs)]
 
 mod datetime;
 mod enums;
 mod error;
+mod findings;
 mod lookup;
 mod model;
 mod naming;
@@ -55,12 +59,14 @@ mod schema;
 mod structure;
 mod validate;
 mod variables;
+mod well_formed;
 mod write;
 mod xsd;
 
 pub use datetime::{DateTime, DateTimeError};
 pub use enums::{Causality, DependencyKind, Initial, Variability, VariableNamingConvention};
 pub use error::{Error, Position};
+pub use findings::{Finding, Rule, Severity};
 pub use model::{
     BaseUnit, Category, CoSimulation, DefaultExperiment, DisplayUnit, EnumerationItem,
     EnumerationType, IntegerType, ModelDescription, ModelExchange, RealType, SimpleType,
@@ -71,4 +77,5 @@ pub use variables::{
     BooleanVariable, EnumerationVariable, IntegerVariable, RealVariable, ScalarVariable,
     StartValue, StringVariable, VariableKind, VariableType,
 };
+pub use well_formed::{check_well_formed, NotWellFormed};
 pub use xsd::{format_double, parse_double};

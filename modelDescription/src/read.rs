@@ -6,9 +6,11 @@
 //! finally [`ModelDescription::validate`] checks the FMI rules.
 
 use crate::error::{Error, Position};
+use crate::findings::Finding;
 use crate::model::{ModelDescription, FMI_VERSION};
 use crate::schema::{self, ElementSpec, Occurs};
-use crate::xsd::{is_xml_char, trim_xml};
+use crate::well_formed::check_well_formed;
+use crate::xsd::trim_xml;
 use quick_xml::events::{BytesStart, Event};
 use quick_xml::Reader;
 
@@ -39,14 +41,31 @@ impl ModelDescription {
     /// 1-based index for rule violations (see [`Self::validate`]). A leading byte order mark
     /// is ignored.
     pub fn parse(xml: &str) -> Result<Self, Error> {
-        let xml = xml.strip_prefix('\u{feff}').unwrap_or(xml);
-        check_document(xml)?;
-        let description: Self = quick_xml::de::from_str(xml).map_err(|e| Error::Schema {
-            position: Position { line: 1, column: 1 },
-            message: format!("cannot read the model description: {e}"),
-        })?;
+        let description = Self::read_unvalidated(xml)?;
         description.validate()?;
         Ok(description)
+    }
+
+    /// Reads modelDescription.xml text as an importer does: refuses what is not well-formed,
+    /// breaks the schema, or breaks a rule that makes a simulation impossible or unsafe (see
+    /// [`crate::Severity::Refuse`]); returns the model with every other finding, which the
+    /// importer reports as a warning. [`Self::parse`] refuses any finding.
+    pub fn read(xml: &str) -> Result<(Self, Vec<Finding>), Error> {
+        let description = Self::read_unvalidated(xml)?;
+        let findings = description.check_refusals()?;
+        Ok((description, findings))
+    }
+
+    /// Reads modelDescription.xml text, checking well-formedness and the schema (errors with
+    /// line and column) but not the FMI rules, which [`Self::findings`] then lists (what
+    /// `cosim validate` reports).
+    pub fn read_unvalidated(xml: &str) -> Result<Self, Error> {
+        let xml = xml.strip_prefix('\u{feff}').unwrap_or(xml);
+        check_document(xml)?;
+        quick_xml::de::from_str(xml).map_err(|e| Error::Schema {
+            position: Position { line: 1, column: 1 },
+            message: format!("cannot read the model description: {e}"),
+        })
     }
 
     /// Like [`Self::parse`] for raw file content, which FMI requires to be UTF-8.
@@ -97,12 +116,10 @@ struct Checker<'a> {
 }
 
 fn check_document(xml: &str) -> Result<(), Error> {
-    if let Some((offset, c)) = xml.char_indices().find(|&(_, c)| !is_xml_char(c)) {
-        return Err(Error::Syntax {
-            position: Position::of_offset(xml, offset),
-            message: format!("character U+{:04X} is not allowed in XML", u32::from(c)),
-        });
-    }
+    check_well_formed(xml).map_err(|e| Error::Syntax {
+        position: e.position,
+        message: e.message,
+    })?;
     let mut checker = Checker {
         xml,
         stack: Vec::new(),

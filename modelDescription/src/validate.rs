@@ -3,15 +3,15 @@
 //!
 //! Aliases: FMI 2.0 (section 2.2.7, `valueReference`) lets variables of the same base type
 //! (Real, Integer/Enumeration, Boolean, String) share a value reference; they are then
-//! aliases with identical values. This crate accepts
-//! such alias sets only when (a) all members have the same variability, (b) at most one
-//! member is settable by the importer (causality `input` or `parameter`), because two
-//! separately settable variables cannot share one value, and (c) the start values given
-//! by the members are equal. Any other shared value reference is an error naming both
-//! variables.
+//! aliases with identical values. This crate reports an alias set as a finding naming both
+//! variables when (a) its members differ in variability, (b) more than one member is
+//! settable by the importer (causality `input` or `parameter`), because two separately
+//! settable variables cannot share one value, or (c) the start values given by the members
+//! differ. All three only warn when an importer reads ([`crate::Rule`]).
 
 use crate::enums::{Causality, Variability};
 use crate::error::Error;
+use crate::findings::{Finding, Findings, Rule, Severity};
 use crate::model::{ModelDescription, SimpleTypeKind, Unit, FMI_VERSION};
 use crate::naming;
 use crate::rules;
@@ -52,30 +52,50 @@ impl ModelDescription {
 
     /// All rule violations (see [`Self::validate`]), in document order.
     pub fn problems(&self) -> Vec<Error> {
-        let mut problems = Vec::new();
+        self.findings().into_iter().map(|f| f.error).collect()
+    }
+
+    /// The first finding that refuses the model (see [`Severity::Refuse`]), else all the
+    /// findings, which only warn.
+    pub fn check_refusals(&self) -> Result<Vec<Finding>, Error> {
+        let findings = self.findings();
+        match findings.iter().find(|f| f.severity() == Severity::Refuse) {
+            Some(refusal) => Err(refusal.error.clone()),
+            None => Ok(findings),
+        }
+    }
+
+    /// Every rule violation (see [`Self::validate`]) with the rule it breaks, in document
+    /// order.
+    pub fn findings(&self) -> Vec<Finding> {
+        let mut problems = Findings::default();
         check_root(self, &mut problems);
         check_units(&self.unit_definitions, &mut problems);
         check_type_definitions(self, &mut problems);
         check_variables(self, &mut problems);
         check_aliases(self, &mut problems);
         check_model_structure(self, &mut problems);
-        problems
+        problems.0
     }
 }
 
 /// Reports every name that occurs more than once in `names` as `element[...]: duplicate`.
 fn check_unique<'a>(
+    rule: Rule,
     element: &str,
     names: impl Iterator<Item = &'a str>,
-    problems: &mut Vec<Error>,
+    problems: &mut Findings,
 ) {
     let mut seen = HashSet::new();
     for name in names {
         if !seen.insert(name) {
-            problems.push(Error::model(
-                format!("{element} '{name}'"),
-                "the name is defined more than once",
-            ));
+            problems.add(
+                rule,
+                Error::model(
+                    format!("{element} '{name}'"),
+                    "the name is defined more than once",
+                ),
+            );
         }
     }
 }
@@ -88,21 +108,27 @@ fn is_c_identifier(text: &str) -> bool {
         && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
 }
 
-fn check_root(md: &ModelDescription, problems: &mut Vec<Error>) {
+fn check_root(md: &ModelDescription, problems: &mut Findings) {
     if md.fmi_version != FMI_VERSION {
-        problems.push(Error::model(
-            "fmiModelDescription",
-            crate::read::version_message(&md.fmi_version),
-        ));
+        problems.add(
+            Rule::FmiVersion,
+            Error::model(
+                "fmiModelDescription",
+                crate::read::version_message(&md.fmi_version),
+            ),
+        );
     }
     if md.model_variables.is_empty() {
-        problems.push(Error::model(
-            "ModelVariables",
-            "there is no ScalarVariable; the XSD requires at least one",
-        ));
+        problems.add(
+            Rule::HasVariables,
+            Error::model(
+                "ModelVariables",
+                "there is no ScalarVariable; the XSD requires at least one",
+            ),
+        );
     }
     if md.model_exchange.is_none() && md.co_simulation.is_none() {
-        problems.push(Error::model(
+        problems.add(Rule::HasInterface, Error::model(
             "fmiModelDescription",
             "neither ModelExchange nor CoSimulation is present; an FMU must support at least one",
         ));
@@ -119,22 +145,28 @@ fn check_root(md: &ModelDescription, problems: &mut Vec<Error>) {
     ];
     for (element, identifier) in identifiers {
         if let Some(identifier) = identifier.filter(|id| !is_c_identifier(id)) {
-            problems.push(Error::model(
-                element,
-                format!(
-                    "modelIdentifier \"{identifier}\" is not a valid C identifier \
+            problems.add(
+                Rule::ModelIdentifier,
+                Error::model(
+                    element,
+                    format!(
+                        "modelIdentifier \"{identifier}\" is not a valid C identifier \
                      (letters, digits and '_', not starting with a digit)"
+                    ),
                 ),
-            ));
+            );
         }
     }
     if let Some(experiment) = &md.default_experiment {
         if let (Some(start), Some(stop)) = (experiment.start_time, experiment.stop_time) {
             if start.partial_cmp(&stop) != Some(Ordering::Less) {
-                problems.push(Error::model(
-                    "DefaultExperiment",
-                    format!("startTime {start} is not before stopTime {stop}"),
-                ));
+                problems.add(
+                    Rule::DefaultExperiment,
+                    Error::model(
+                        "DefaultExperiment",
+                        format!("startTime {start} is not before stopTime {stop}"),
+                    ),
+                );
             }
         }
         for (attribute, value) in [
@@ -142,28 +174,34 @@ fn check_root(md: &ModelDescription, problems: &mut Vec<Error>) {
             ("stepSize", experiment.step_size),
         ] {
             if let Some(value) = value.filter(|v| !(v.is_finite() && *v > 0.0)) {
-                problems.push(Error::model(
-                    "DefaultExperiment",
-                    format!("{attribute} {value} is not a positive finite number"),
-                ));
+                problems.add(
+                    Rule::DefaultExperiment,
+                    Error::model(
+                        "DefaultExperiment",
+                        format!("{attribute} {value} is not a positive finite number"),
+                    ),
+                );
             }
         }
     }
     check_unique(
+        Rule::UniqueCategory,
         "LogCategories/Category",
         md.log_categories.iter().map(|c| c.name.as_str()),
         problems,
     );
 }
 
-fn check_units(units: &[Unit], problems: &mut Vec<Error>) {
+fn check_units(units: &[Unit], problems: &mut Findings) {
     check_unique(
+        Rule::UniqueUnit,
         "UnitDefinitions/Unit",
         units.iter().map(|u| u.name.as_str()),
         problems,
     );
     for unit in units {
         check_unique(
+            Rule::UniqueDisplayUnit,
             &format!("Unit '{}' DisplayUnit", unit.name),
             unit.display_units.iter().map(|d| d.name.as_str()),
             problems,
@@ -184,8 +222,9 @@ fn bounds_error<T: PartialOrd + std::fmt::Display>(
     }
 }
 
-fn check_type_definitions(md: &ModelDescription, problems: &mut Vec<Error>) {
+fn check_type_definitions(md: &ModelDescription, problems: &mut Findings) {
     check_unique(
+        Rule::UniqueType,
         "TypeDefinitions/SimpleType",
         md.type_definitions.iter().map(|t| t.name.as_str()),
         problems,
@@ -197,16 +236,20 @@ fn check_type_definitions(md: &ModelDescription, problems: &mut Vec<Error>) {
                 if let Some(message) =
                     check_unit_reference(md, real.unit.as_deref(), real.display_unit.as_deref())
                 {
-                    problems.push(Error::model(&element, message));
+                    problems.add(Rule::UnitDefined, Error::model(&element, message));
                 }
                 bounds_error(real.min, real.max)
             }
             SimpleTypeKind::Integer(integer) => bounds_error(integer.min, integer.max),
             SimpleTypeKind::Enumeration(enumeration) => {
                 if enumeration.items.is_empty() {
-                    problems.push(Error::model(&element, "Enumeration has no Item"));
+                    problems.add(
+                        Rule::EnumerationItems,
+                        Error::model(&element, "Enumeration has no Item"),
+                    );
                 }
                 check_unique(
+                    Rule::UniqueItemName,
                     &format!("{element} Item"),
                     enumeration.items.iter().map(|i| i.name.as_str()),
                     problems,
@@ -214,10 +257,13 @@ fn check_type_definitions(md: &ModelDescription, problems: &mut Vec<Error>) {
                 let mut values = HashSet::new();
                 for item in &enumeration.items {
                     if !values.insert(item.value) {
-                        problems.push(Error::model(
-                            format!("{element} Item '{}'", item.name),
-                            format!("value {} is used by an earlier item", item.value),
-                        ));
+                        problems.add(
+                            Rule::UniqueItemValue,
+                            Error::model(
+                                format!("{element} Item '{}'", item.name),
+                                format!("value {} is used by an earlier item", item.value),
+                            ),
+                        );
                     }
                 }
                 None
@@ -225,7 +271,7 @@ fn check_type_definitions(md: &ModelDescription, problems: &mut Vec<Error>) {
             SimpleTypeKind::Boolean | SimpleTypeKind::String => None,
         };
         if let Some(message) = bounds {
-            problems.push(Error::model(element, message));
+            problems.add(Rule::Bounds, Error::model(element, message));
         }
     }
 }
@@ -304,12 +350,13 @@ fn declared_type<'a>(
     Ok(Some(&simple_type.ty))
 }
 
-/// Type-specific checks: bounds (own or inherited), start in range, units, derivative.
+/// Type-specific checks: bounds (own or inherited), start in range, units, derivative; each
+/// message with the rule it reports.
 fn check_typed_attributes(
     md: &ModelDescription,
     variable: &ScalarVariable,
     declared: Option<&SimpleTypeKind>,
-) -> Vec<String> {
+) -> Vec<(Rule, String)> {
     let mut messages = Vec::new();
     match (&variable.ty, declared) {
         (VariableType::Real(real), declared) => {
@@ -319,8 +366,8 @@ fn check_typed_attributes(
             };
             let min = real.min.or(base.and_then(|t| t.min));
             let max = real.max.or(base.and_then(|t| t.max));
-            messages.extend(bounds_error(min, max));
-            messages.extend(range_error(real.start, min, max));
+            messages.extend(bounds_error(min, max).map(|m| (Rule::Bounds, m)));
+            messages.extend(range_error(real.start, min, max).map(|m| (Rule::StartRange, m)));
             let unit = real
                 .unit
                 .as_deref()
@@ -329,20 +376,28 @@ fn check_typed_attributes(
                 .display_unit
                 .as_deref()
                 .or(base.and_then(|t| t.display_unit.as_deref()));
-            messages.extend(check_unit_reference(md, unit, display));
+            messages
+                .extend(check_unit_reference(md, unit, display).map(|m| (Rule::UnitDefined, m)));
             if let Some(index) = real.derivative {
                 match md.variable_at(index) {
-                    None => messages.push(format!(
-                        "derivative=\"{index}\" is not a variable index (1..{})",
-                        md.model_variables.len()
+                    None => messages.push((
+                        Rule::Derivative,
+                        format!(
+                            "derivative=\"{index}\" is not a variable index (1..{})",
+                            md.model_variables.len()
+                        ),
                     )),
-                    Some(state) if state.kind() != VariableKind::Real => messages.push(format!(
-                        "derivative=\"{index}\" names '{}', which is not a Real variable",
-                        state.name
+                    Some(state) if state.kind() != VariableKind::Real => messages.push((
+                        Rule::Derivative,
+                        format!(
+                            "derivative=\"{index}\" names '{}', which is not a Real variable",
+                            state.name
+                        ),
                     )),
-                    Some(state) if std::ptr::eq(state, variable) => {
-                        messages.push(format!("derivative=\"{index}\" names the variable itself"))
-                    }
+                    Some(state) if std::ptr::eq(state, variable) => messages.push((
+                        Rule::Derivative,
+                        format!("derivative=\"{index}\" names the variable itself"),
+                    )),
                     Some(_) => {}
                 }
             }
@@ -354,26 +409,29 @@ fn check_typed_attributes(
             };
             let min = integer.min.or(base.and_then(|t| t.min));
             let max = integer.max.or(base.and_then(|t| t.max));
-            messages.extend(bounds_error(min, max));
-            messages.extend(range_error(integer.start, min, max));
+            messages.extend(bounds_error(min, max).map(|m| (Rule::Bounds, m)));
+            messages.extend(range_error(integer.start, min, max).map(|m| (Rule::StartRange, m)));
         }
         (VariableType::Enumeration(enumeration), declared) => {
-            messages.extend(bounds_error(enumeration.min, enumeration.max));
-            messages.extend(range_error(
-                enumeration.start,
-                enumeration.min,
-                enumeration.max,
-            ));
+            messages
+                .extend(bounds_error(enumeration.min, enumeration.max).map(|m| (Rule::Bounds, m)));
+            messages.extend(
+                range_error(enumeration.start, enumeration.min, enumeration.max)
+                    .map(|m| (Rule::StartRange, m)),
+            );
             if let (Some(SimpleTypeKind::Enumeration(items)), Some(start)) =
                 (declared, enumeration.start)
             {
                 if items.item_by_value(start).is_none() {
                     let values: Vec<String> =
                         items.items.iter().map(|i| i.value.to_string()).collect();
-                    messages.push(format!(
-                        "start {start} is not an item value of \"{}\" (values: {})",
-                        enumeration.declared_type,
-                        values.join(", ")
+                    messages.push((
+                        Rule::EnumerationStart,
+                        format!(
+                            "start {start} is not an item value of \"{}\" (values: {})",
+                            enumeration.declared_type,
+                            values.join(", ")
+                        ),
                     ));
                 }
             }
@@ -383,23 +441,28 @@ fn check_typed_attributes(
     messages
 }
 
-fn check_variables(md: &ModelDescription, problems: &mut Vec<Error>) {
+fn check_variables(md: &ModelDescription, problems: &mut Findings) {
     let mut first_by_name: HashMap<&str, usize> = HashMap::new();
     let mut independent: Option<usize> = None;
     for (position, variable) in md.model_variables.iter().enumerate() {
-        let fail = |problems: &mut Vec<Error>, message: String| {
-            problems.push(Error::variable(&variable.name, position, message));
+        let fail = |problems: &mut Findings, rule: Rule, message: String| {
+            problems.add(rule, Error::variable(&variable.name, position, message));
         };
         if variable.name.is_empty() {
-            fail(problems, "the name is empty".to_owned());
+            fail(
+                problems,
+                Rule::VariableNameEmpty,
+                "the name is empty".to_owned(),
+            );
         } else if let Err(message) =
             naming::check_name(md.variable_naming_convention, &variable.name)
         {
-            fail(problems, message);
+            fail(problems, Rule::NamingConvention, message);
         }
         if let Some(first) = first_by_name.insert(&variable.name, position) {
             fail(
                 problems,
+                Rule::UniqueVariableName,
                 format!("the name is already used by variable {}", first + 1),
             );
             first_by_name.insert(&variable.name, first);
@@ -407,7 +470,7 @@ fn check_variables(md: &ModelDescription, problems: &mut Vec<Error>) {
         if let Err(message) =
             rules::check_combination(variable.causality, variable.variability, variable.initial)
         {
-            fail(problems, message);
+            fail(problems, Rule::Combination, message);
             continue;
         }
         let not_real = variable.kind() != VariableKind::Real;
@@ -417,6 +480,7 @@ fn check_variables(md: &ModelDescription, problems: &mut Vec<Error>) {
         {
             fail(
                 problems,
+                Rule::ContinuousReal,
                 format!(
                     "variability=\"continuous\" is only allowed for Real variables, this one is \
                      {} (continuous is the default when variability is omitted)",
@@ -429,6 +493,7 @@ fn check_variables(md: &ModelDescription, problems: &mut Vec<Error>) {
         match rules::start_requirement(variable.causality, initial) {
             Some(true) if !has_start => fail(
                 problems,
+                Rule::StartRequired,
                 match initial {
                     Some(initial) if variable.causality != Causality::Input => format!(
                         "a start value is required (causality=\"{}\", initial=\"{initial}\")",
@@ -442,6 +507,7 @@ fn check_variables(md: &ModelDescription, problems: &mut Vec<Error>) {
             ),
             Some(false) if has_start => fail(
                 problems,
+                Rule::StartForbidden,
                 match initial {
                     Some(initial) => format!(
                         "a start value is not allowed with initial=\"{initial}\" \
@@ -460,6 +526,7 @@ fn check_variables(md: &ModelDescription, problems: &mut Vec<Error>) {
             if let Some(first) = independent {
                 fail(
                     problems,
+                    Rule::Independent,
                     format!(
                         "variable {} is already the independent variable; at most one is allowed",
                         first + 1
@@ -468,21 +535,25 @@ fn check_variables(md: &ModelDescription, problems: &mut Vec<Error>) {
             }
             independent.get_or_insert(position);
             if variable.kind() != VariableKind::Real {
-                fail(problems, "the independent variable must be Real".to_owned());
+                fail(
+                    problems,
+                    Rule::Independent,
+                    "the independent variable must be Real".to_owned(),
+                );
             }
         }
         match declared_type(md, variable) {
-            Err(message) => fail(problems, message),
+            Err(message) => fail(problems, Rule::DeclaredType, message),
             Ok(declared) => {
-                for message in check_typed_attributes(md, variable, declared) {
-                    fail(problems, message);
+                for (rule, message) in check_typed_attributes(md, variable, declared) {
+                    fail(problems, rule, message);
                 }
             }
         }
     }
 }
 
-fn check_aliases(md: &ModelDescription, problems: &mut Vec<Error>) {
+fn check_aliases(md: &ModelDescription, problems: &mut Findings) {
     let mut first_by_vr: HashMap<(VariableKind, u32), usize> = HashMap::new();
     let mut settable_by_vr: HashMap<(VariableKind, u32), usize> = HashMap::new();
     let mut start_by_vr: HashMap<(VariableKind, u32), (usize, StartValue)> = HashMap::new();
@@ -507,26 +578,33 @@ fn check_aliases(md: &ModelDescription, problems: &mut Vec<Error>) {
             )
         };
         if first != position && md.model_variables[first].variability != variable.variability {
-            problems.push(shared(first, "aliases must have the same variability"));
+            problems.add(
+                Rule::AliasVariability,
+                shared(first, "aliases must have the same variability"),
+            );
         }
         if matches!(variable.causality, Causality::Input | Causality::Parameter) {
             if let Some(&other) = settable_by_vr.get(&key) {
-                problems.push(shared(
-                    other,
-                    "both are settable (input/parameter) and an alias set has one value",
-                ));
+                problems.add(
+                    Rule::AliasSettable,
+                    shared(
+                        other,
+                        "both are settable (input/parameter) and an alias set has one value",
+                    ),
+                );
             } else {
                 settable_by_vr.insert(key, position);
             }
         }
         if let Some(start) = variable.start() {
             match start_by_vr.get(&key) {
-                Some((other, other_start)) if !same_start(other_start, &start) => {
-                    problems.push(shared(
+                Some((other, other_start)) if !same_start(other_start, &start) => problems.add(
+                    Rule::AliasStart,
+                    shared(
                         *other,
                         &format!("their start values {other_start} and {start} differ"),
-                    ))
-                }
+                    ),
+                ),
                 Some(_) => {}
                 None => {
                     start_by_vr.insert(key, (position, start));
@@ -552,7 +630,7 @@ fn check_unknowns(
     md: &ModelDescription,
     list: &str,
     unknowns: &[Unknown],
-    problems: &mut Vec<Error>,
+    problems: &mut Findings,
 ) -> Vec<usize> {
     let count = md.model_variables.len();
     let in_range = |index: u32| (1..=count).contains(&(index as usize));
@@ -565,23 +643,29 @@ fn check_unknowns(
             unknown.index
         );
         if !in_range(unknown.index) {
-            problems.push(Error::model(
-                element,
-                format!(
-                    "index {} is not a variable index (1..{count})",
-                    unknown.index
+            problems.add(
+                Rule::UnknownIndex,
+                Error::model(
+                    element,
+                    format!(
+                        "index {} is not a variable index (1..{count})",
+                        unknown.index
+                    ),
                 ),
-            ));
+            );
             continue;
         }
         if !seen.insert(unknown.index) {
-            problems.push(Error::model(&element, "the variable is listed twice"));
+            problems.add(
+                Rule::UnknownDuplicate,
+                Error::model(&element, "the variable is listed twice"),
+            );
         }
         positions.push(unknown.index as usize - 1);
         let name = &md.model_variables[unknown.index as usize - 1].name;
         if let Some(dependencies) = &unknown.dependencies {
             for &dependency in dependencies.iter().filter(|&&d| !in_range(d)) {
-                problems.push(Error::model(
+                problems.add(Rule::UnknownIndex, Error::model(
                     &element,
                     format!(
                         "'{name}' lists dependency {dependency}, which is not a variable index (1..{count})"
@@ -590,18 +674,24 @@ fn check_unknowns(
             }
         }
         match (&unknown.dependencies, &unknown.dependencies_kind) {
-            (None, Some(_)) => problems.push(Error::model(
-                &element,
-                format!("'{name}' has dependenciesKind without dependencies"),
-            )),
-            (Some(deps), Some(kinds)) if deps.len() != kinds.len() => problems.push(Error::model(
-                &element,
-                format!(
-                    "'{name}' has {} dependencies but {} dependenciesKind entries",
-                    deps.len(),
-                    kinds.len()
+            (None, Some(_)) => problems.add(
+                Rule::DependenciesKind,
+                Error::model(
+                    &element,
+                    format!("'{name}' has dependenciesKind without dependencies"),
                 ),
-            )),
+            ),
+            (Some(deps), Some(kinds)) if deps.len() != kinds.len() => problems.add(
+                Rule::DependenciesKind,
+                Error::model(
+                    &element,
+                    format!(
+                        "'{name}' has {} dependencies but {} dependenciesKind entries",
+                        deps.len(),
+                        kinds.len()
+                    ),
+                ),
+            ),
             _ => {}
         }
     }
@@ -618,7 +708,7 @@ fn state_positions(md: &ModelDescription) -> HashSet<usize> {
         .collect()
 }
 
-fn check_model_structure(md: &ModelDescription, problems: &mut Vec<Error>) {
+fn check_model_structure(md: &ModelDescription, problems: &mut Findings) {
     let structure = &md.model_structure;
     let outputs = check_unknowns(md, "Outputs", &structure.outputs, problems);
     let derivatives = check_unknowns(md, "Derivatives", &structure.derivatives, problems);
@@ -630,36 +720,45 @@ fn check_model_structure(md: &ModelDescription, problems: &mut Vec<Error>) {
 
     for (position, v) in md.model_variables.iter().enumerate() {
         if v.causality == Causality::Output && !output_set.contains(&position) {
-            problems.push(Error::variable(
-                &v.name,
-                position,
-                "has causality=\"output\" but is not listed in ModelStructure/Outputs",
-            ));
+            problems.add(
+                Rule::OutputsComplete,
+                Error::variable(
+                    &v.name,
+                    position,
+                    "has causality=\"output\" but is not listed in ModelStructure/Outputs",
+                ),
+            );
         }
         let is_derivative = v.as_real().is_some_and(|r| r.derivative.is_some());
         if is_derivative && !derivative_set.contains(&position) {
-            problems.push(Error::variable(
-                &v.name,
-                position,
-                "has a derivative attribute but is not listed in ModelStructure/Derivatives",
-            ));
+            problems.add(
+                Rule::DerivativesComplete,
+                Error::variable(
+                    &v.name,
+                    position,
+                    "has a derivative attribute but is not listed in ModelStructure/Derivatives",
+                ),
+            );
         }
     }
     for &p in &outputs {
         if variable(p).causality != Causality::Output {
-            problems.push(Error::variable(
-                &variable(p).name,
-                p,
-                format!(
-                    "is listed in ModelStructure/Outputs but has causality=\"{}\"",
-                    variable(p).causality
+            problems.add(
+                Rule::OutputsComplete,
+                Error::variable(
+                    &variable(p).name,
+                    p,
+                    format!(
+                        "is listed in ModelStructure/Outputs but has causality=\"{}\"",
+                        variable(p).causality
+                    ),
                 ),
-            ));
+            );
         }
     }
     for &p in &derivatives {
         if variable(p).as_real().and_then(|r| r.derivative).is_none() {
-            problems.push(Error::variable(
+            problems.add(Rule::DerivativesComplete, Error::variable(
                 &variable(p).name,
                 p,
                 "is listed in ModelStructure/Derivatives but is not a Real with a derivative attribute",
@@ -682,23 +781,26 @@ fn check_model_structure(md: &ModelDescription, problems: &mut Vec<Error>) {
     };
     for &p in initial.iter().filter(|&&p| !required(p)) {
         let v = variable(p);
-        problems.push(Error::variable(
-            &v.name,
-            p,
-            format!(
-                "is listed in ModelStructure/InitialUnknowns but is not an initial unknown \
+        problems.add(
+            Rule::InitialUnknownsOnly,
+            Error::variable(
+                &v.name,
+                p,
+                format!(
+                    "is listed in ModelStructure/InitialUnknowns but is not an initial unknown \
                  (causality=\"{}\", variability=\"{}\", initial=\"{}\"; only outputs, states and \
                  derivatives with initial approx/calculated and calculated parameters are)",
-                v.causality,
-                v.variability,
-                v.effective_initial().map_or("", |i| i.as_str())
+                    v.causality,
+                    v.variability,
+                    v.effective_initial().map_or("", |i| i.as_str())
+                ),
             ),
-        ));
+        );
     }
     for (position, v) in md.model_variables.iter().enumerate() {
         let required = required(position);
         if required && !initial_set.contains(&position) {
-            problems.push(Error::variable(
+            problems.add(Rule::InitialUnknownsComplete, Error::variable(
                 &v.name,
                 position,
                 format!(

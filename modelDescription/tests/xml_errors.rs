@@ -396,7 +396,17 @@ fn characters_and_references_the_deserializer_cannot_take_are_located() {
         "<Real unit=\"rad/s\" derivative=\"4\"/>",
         "<Real unit=\"rad/s\" derivative=\"4\"/>&bogus;",
     );
-    assert_schema_error(&xml, "&bogus;", &["unexpected text '&bogus;'", "dq1"]);
+    // An undefined entity is not well-formed XML (XML 1.0 section 4.1, WFC: Entity
+    // Declared), whatever the schema says about text there.
+    let (err, text) = parse_err(&xml);
+    let Error::Syntax { position, .. } = err else {
+        panic!("{text}")
+    };
+    assert_eq!(position.line, line_of(&xml, "&bogus;"), "{text}");
+    assert!(
+        text.contains("&bogus; refers to an undefined entity"),
+        "{text}"
+    );
     let xml = edited(
         "<Real unit=\"rad/s\" derivative=\"4\"/>",
         "<Real unit=\"rad/s\" derivative=\"4\"/><![CDATA[ ]]>",

@@ -6,7 +6,7 @@ time with PythonFMU (pinned in tests/requirements.txt) and run by `cosim` and by
   semantics under a plain simulation);
 - `cosim inspect` lists the variables as the modelDescription.xml says (read with FMPy);
 - a non-Python host needs the host interpreter's libpython preloaded (see `host_env`), and
-  cosim needs the InitialUnknowns that PythonFMU leaves out (see `pd_fmu`).
+  cosim warns about the InitialUnknowns that PythonFMU leaves out (see `pd_fmu`).
 The closed loop with TwoLinkArm.fmu in `cosim run` is test_pythonfmu_system.py.
 
 The FMU is built into a pytest tmp dir, never committed. `cosim` is ILCOSIM_COSIM (set by
@@ -37,9 +37,6 @@ H = 1e-3  # communication step
 STOP = 1.0
 SAMPLE = 0.01  # spacing of the input table: 10 communication steps, so interpolation matters
 OMEGA = 2.0 * math.pi
-# FMPy's CSV format prints %g with 6 significant digits: a printed x differs from the double
-# by at most half a unit in the 6th digit, 0.5e-5 * 10^floor(log10|x|) <= 5e-6 |x|.
-PRINTED_RTOL = 5e-6
 # With 17 digits the file round-trips every bit; what may still differ between cosim and FMPy
 # is the last bits of the interpolated inputs (|u| < 8, a few ulp: ~1e-14) and of t_n, which
 # the largest gain (160) turns into ~2e-12 in tau.
@@ -64,8 +61,10 @@ def pd_fmu(raw_pd_fmu, tmp_path_factory):
     """The built FMU with the one fix its modelDescription.xml needs to conform to FMI 2.0:
     PythonFMU writes ModelStructure/Outputs but no InitialUnknowns, which FMI 2.0 (2.2.8)
     requires to list every output with initial="calculated" (PythonFMU's maintainers say to add
-    them by hand, NTNU-IHB/PythonFMU#131). FMPy does not check this; cosim refuses the FMU (see
-    test_cosim_names_the_missing_initial_unknowns). Everything else is PythonFMU's."""
+    them by hand, NTNU-IHB/PythonFMU#131). FMPy does not check this; cosim warns and runs the FMU,
+    and refuses it with --strict (see
+    test_cosim_runs_pythonfmus_own_xml_with_a_warning_and_strict_refuses_it). Everything else is
+    PythonFMU's."""
     with zipfile.ZipFile(raw_pd_fmu) as archive:
         entries = {info: archive.read(info) for info in archive.infolist()}
     path = tmp_path_factory.mktemp("pythonfmu_fixed") / "PdController.fmu"
@@ -215,20 +214,19 @@ def test_cosim_and_fmpy_give_the_same_torques(pd_fmu, cosim, tmp_path):
     input_csv = write_input_csv(tmp_path / "input.csv", table)
     reference = fmpy_result(pd_fmu, table)
 
-    # FMPy's own CSV format (6 significant digits): equal to within the printing.
+    # The default format (the shortest text that reads back to the same double, as FMPy 0.3.32
+    # writes it) loses no bit: it reads back as the 17-digit file does.
     run = cosim_simulate(cosim, pd_fmu, input_csv, tmp_path / "fmpy_format.csv")
     assert run.returncode == 0, run.stderr
     printed = read_result_csv(tmp_path / "fmpy_format.csv")
     assert list(printed) == ["time", *OUTPUTS]
-    np.testing.assert_allclose(printed["time"], reference["time"], rtol=PRINTED_RTOL, atol=0)
-    for name in OUTPUTS:
-        np.testing.assert_allclose(printed[name], reference[name], rtol=PRINTED_RTOL, atol=1e-300,
-                                   err_msg=name)
 
     # Every bit printed: equal to within the last bits of input interpolation and time.
     run = cosim_simulate(cosim, pd_fmu, input_csv, tmp_path / "exact.csv", "--digits", "17")
     assert run.returncode == 0, run.stderr
     exact = read_result_csv(tmp_path / "exact.csv")
+    for name in printed:
+        assert np.array_equal(printed[name], exact[name]), name
     assert np.array_equal(exact["time"], reference["time"])
     for name in OUTPUTS:
         np.testing.assert_allclose(exact[name], reference[name], rtol=0, atol=EXACT_ATOL,
@@ -264,12 +262,21 @@ def test_cosim_without_libpython_names_the_missing_symbol(pd_fmu, cosim, tmp_pat
     assert not (tmp_path / "out.csv").exists()
 
 
-def test_cosim_names_the_missing_initial_unknowns(raw_pd_fmu, cosim):
-    """Why pd_fmu adds InitialUnknowns: cosim rejects PythonFMU's own XML, naming the variable
-    and the rule."""
-    run = subprocess.run([cosim, "inspect", str(raw_pd_fmu)], capture_output=True, text=True)
-    assert run.returncode != 0
-    assert "'tau1'" in run.stderr and "InitialUnknowns" in run.stderr, run.stderr
+def test_cosim_runs_pythonfmus_own_xml_with_a_warning_and_strict_refuses_it(
+        raw_pd_fmu, pd_fmu, cosim, tmp_path):
+    """PythonFMU's own XML lacks the InitialUnknowns, which leaves a simulation well defined:
+    cosim warns, naming the variable and the rule, and gives the torques of the fixed FMU bit
+    for bit; `--strict` refuses it (issue 18)."""
+    input_csv = write_input_csv(tmp_path / "input.csv", trajectory())
+    run = cosim_simulate(cosim, raw_pd_fmu, input_csv, tmp_path / "raw.csv")
+    assert run.returncode == 0, run.stderr
+    assert "'tau1'" in run.stderr and "initial-unknowns-complete" in run.stderr, run.stderr
+    fixed = cosim_simulate(cosim, pd_fmu, input_csv, tmp_path / "fixed.csv")
+    assert fixed.returncode == 0, fixed.stderr
+    assert (tmp_path / "raw.csv").read_text() == (tmp_path / "fixed.csv").read_text()
+    strict = cosim_simulate(cosim, raw_pd_fmu, input_csv, tmp_path / "strict.csv", "--strict")
+    assert strict.returncode == 1
+    assert "'tau1'" in strict.stderr and "InitialUnknowns" in strict.stderr, strict.stderr
 
 
 def parse_variable_table(report):

@@ -13,6 +13,7 @@ mod run;
 mod signals;
 mod simulate;
 mod sweep;
+mod validate;
 mod values;
 
 use crate::master::Laws;
@@ -34,6 +35,9 @@ enum Command {
     Inspect(inspect::InspectArgs),
     /// Simulate an FMU with optional inputs and write the outputs as CSV.
     Simulate(simulate::SimulateArgs),
+    /// List every rule of FMI 2.0 an FMU's model description breaks (as `fmpy validate`);
+    /// exit status 1 when there is any.
+    Validate(validate::ValidateArgs),
     /// Run an iterative-learning-control experiment on the TwoLinkArm plant FMU.
     Ilc(ilc::IlcArgs),
     /// Run one ILC experiment per parameter set (grid or Monte Carlo) in parallel.
@@ -51,6 +55,8 @@ pub enum Outcome {
     Done,
     /// Stopped early on request (SIGINT/SIGTERM) after saving all completed work.
     Interrupted,
+    /// `cosim validate` found problems (exit status 1, no error message).
+    Findings,
 }
 
 /// Runs the parsed command; `cosim ilc --law NAME` and `cosim sweep --law NAME` look NAME up
@@ -59,6 +65,10 @@ pub fn run(cli: Cli, laws: &Laws) -> anyhow::Result<Outcome> {
     match cli.command {
         Command::Inspect(args) => inspect::run(&args).map(|()| Outcome::Done),
         Command::Simulate(args) => simulate::run(&args).map(|()| Outcome::Done),
+        Command::Validate(args) => validate::run(&args).map(|verdict| match verdict {
+            validate::Verdict::Clean => Outcome::Done,
+            validate::Verdict::Findings => Outcome::Findings,
+        }),
         Command::Ilc(args) => ilc::run(&args, laws),
         Command::Sweep(args) => sweep::run(&args, laws).map(|()| Outcome::Done),
         Command::SweepMerge(args) => sweep::merge(&args).map(|()| Outcome::Done),
@@ -80,6 +90,7 @@ pub fn main(laws: &Laws) -> ExitCode {
     match run(Cli::parse(), laws) {
         Ok(Outcome::Done) => ExitCode::SUCCESS,
         Ok(Outcome::Interrupted) => ExitCode::from(130),
+        Ok(Outcome::Findings) => ExitCode::FAILURE,
         Err(e) => {
             eprintln!("error: {}", report(&e));
             ExitCode::FAILURE

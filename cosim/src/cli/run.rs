@@ -7,7 +7,7 @@ use super::values::{finite, positive};
 use anyhow::Context;
 use clap::Args;
 use cosim::master::InputTable;
-use cosim::output::{write_result_csv, FMPY_SIGNIFICANT_DIGITS};
+use cosim::output::{write_result_csv, ColumnKind, RealFormat};
 use cosim::system::{self, Algorithm, RunOptions};
 use std::path::PathBuf;
 
@@ -47,10 +47,10 @@ pub struct RunArgs {
     /// time, then COMPONENT.VARIABLE for every output of every component.
     #[arg(long, value_name = "CSV")]
     out: Option<PathBuf>,
-    /// Significant digits of the numbers (`%.<N>g`); FMPy writes 6, 17 keeps every bit.
-    #[arg(long, value_name = "N", default_value_t = FMPY_SIGNIFICANT_DIGITS as u8,
-          value_parser = clap::value_parser!(u8).range(1..=17))]
-    digits: u8,
+    /// Write Reals with N significant digits (`%.<N>g`, as FMPy before 0.3.2x); by default
+    /// each is the shortest text that reads back to the same double, as FMPy 0.3.32 writes it.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u8).range(1..=17))]
+    digits: Option<u8>,
 }
 
 /// `NAME=H` with H a positive number.
@@ -83,9 +83,15 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     for warning in &result.warnings {
         eprintln!("warning: {warning}");
     }
-    let digits = usize::from(args.digits);
+    let kinds = vec![ColumnKind::Real; result.names.len()];
     write_output(args.out.as_deref(), |out| {
-        write_result_csv(out, &result.names, &result.rows, digits)
+        write_result_csv(
+            out,
+            &result.names,
+            &kinds,
+            &result.rows,
+            RealFormat::from_digits(args.digits),
+        )
     })
 }
 

@@ -6,11 +6,13 @@ use super::values::{finite, positive};
 use anyhow::Context;
 use clap::Args;
 use controller::atomic::write_atomically;
-use cosim::importer::Fmu;
+use cosim::importer::{Fmu, OpenOptions};
+use cosim::master::input::InputKind;
 use cosim::master::{
-    recorded_outputs, simulate, FmuSlave, InputTable, Restart, SimulationSpec, SlaveSetup,
+    recorded_variables, simulate, FmuSlave, InputTable, Restart, SimulationSpec, SlaveSetup,
 };
-use cosim::output::{write_result_csv, FMPY_SIGNIFICANT_DIGITS};
+use cosim::output::{write_result_csv, ColumnKind, RealFormat};
+use model_description::{Variability, VariableKind};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -19,9 +21,11 @@ use std::path::{Path, PathBuf};
 pub struct SimulateArgs {
     /// The FMU (.fmu file, Co-Simulation).
     fmu: PathBuf,
-    /// Input signals: CSV with a `time` column and one column per input variable, linearly
-    /// interpolated between rows (first/last value held outside; at a repeated time the later
-    /// row applies), applied at each communication point and held over the step. As in
+    /// Input signals: CSV with a `time` column and one column per input variable (Real,
+    /// Integer, Enumeration or Boolean), applied at each communication point and held over
+    /// the step. Continuous Reals are linearly interpolated between rows (first/last value
+    /// held outside; at a repeated time the later row applies); Integers, Booleans (0, 1,
+    /// true, false) and discrete Reals take the last row at or before the point. As in
     /// FMPy, the row of t_n (n ≥ 1) is recorded at the end of the step, before the inputs of
     /// t_n are applied: outputs with direct feedthrough show the inputs held over that step.
     #[arg(long, value_name = "CSV")]
@@ -38,13 +42,25 @@ pub struct SimulateArgs {
     /// Communication step [s] (default: the FMU's DefaultExperiment, else (stop − start)/500).
     #[arg(long, value_name = "H", value_parser = positive)]
     step: Option<f64>,
+    /// Variables to record (any Real, Integer, Enumeration or Boolean variable: outputs,
+    /// locals, parameters), as FMPy's `--output-variables`; by default the outputs (an FMU
+    /// without outputs: its states, else its first five variables, as FMPy). Columns are
+    /// ordered as FMPy orders them: Reals, then Integers, then Booleans, each in
+    /// model-description order.
+    #[arg(long = "output-variables", value_name = "VARIABLE", num_args = 1..)]
+    output_variables: Option<Vec<String>>,
+    /// Refuse an FMU whose model description breaks any rule of FMI 2.0 (by default only
+    /// rules that make a simulation impossible or unsafe refuse it, the others are warnings;
+    /// `cosim validate` lists them all).
+    #[arg(long)]
+    strict: bool,
     /// Output CSV file (default: standard output), written atomically.
     #[arg(long, value_name = "CSV")]
     out: Option<PathBuf>,
-    /// Significant digits of the numbers (`%.<N>g`); FMPy writes 6, 17 keeps every bit.
-    #[arg(long, value_name = "N", default_value_t = FMPY_SIGNIFICANT_DIGITS as u8,
-          value_parser = clap::value_parser!(u8).range(1..=17))]
-    digits: u8,
+    /// Write Reals with N significant digits (`%.<N>g`, as FMPy before 0.3.2x); by default
+    /// each is the shortest text that reads back to the same double, as FMPy 0.3.32 writes it.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u8).range(1..=17))]
+    digits: Option<u8>,
 }
 
 /// Runs the simulation and writes the result.
@@ -54,12 +70,24 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         .as_deref()
         .map(InputTable::from_csv)
         .transpose()?;
-    let fmu =
-        Fmu::open(&args.fmu).with_context(|| format!("cannot open FMU {}", args.fmu.display()))?;
+    let options = OpenOptions {
+        strict: args.strict,
+        ..OpenOptions::default()
+    };
+    let fmu = Fmu::open_with(&args.fmu, &options)
+        .with_context(|| format!("cannot open FMU {}", args.fmu.display()))?;
     let md = fmu.model_description();
     let spec = SimulationSpec::for_fmu(&fmu, args.start, args.stop, args.step);
     spec.validate()?;
-    let outputs = recorded_outputs(&fmu);
+    let input = match input {
+        Some(table) => {
+            let kinds = input_kinds(&fmu, table.names())?;
+            Some(table.with_kinds(&kinds)?)
+        }
+        None => None,
+    };
+    let recorded = recorded_variables(&fmu, args.output_variables.as_deref())?;
+    let outputs: Vec<String> = recorded.iter().map(|r| r.name.clone()).collect();
     let parameters = args
         .params
         .iter()
@@ -87,9 +115,47 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     let rows = simulate(&mut slave, input.as_ref(), &spec)?;
     slave.instance_mut().terminate()?;
     let names: Vec<String> = std::iter::once("time".to_owned()).chain(outputs).collect();
-    let write =
-        |out: &mut dyn Write| write_result_csv(out, &names, &rows, usize::from(args.digits));
+    let kinds: Vec<ColumnKind> = std::iter::once(ColumnKind::Real)
+        .chain(recorded.iter().map(|r| r.kind))
+        .collect();
+    let write = |out: &mut dyn Write| {
+        write_result_csv(
+            out,
+            &names,
+            &kinds,
+            &rows,
+            RealFormat::from_digits(args.digits),
+        )
+    };
     write_output(args.out.as_deref(), write)
+}
+
+/// How each of the named input variables is applied (FMPy's rule: a Real of variability
+/// discrete or tunable is held like an Integer or Boolean); an unknown variable or a String is
+/// an error naming it.
+fn input_kinds(fmu: &Fmu, names: &[String]) -> anyhow::Result<Vec<InputKind>> {
+    names
+        .iter()
+        .map(|name| {
+            let variable = fmu.variable(name)?;
+            Ok(match variable.kind() {
+                VariableKind::Real
+                    if matches!(
+                        variable.variability,
+                        Variability::Discrete | Variability::Tunable
+                    ) =>
+                {
+                    InputKind::DiscreteReal
+                }
+                VariableKind::Real => InputKind::Continuous,
+                VariableKind::Integer | VariableKind::Enumeration => InputKind::Integer,
+                VariableKind::Boolean => InputKind::Boolean,
+                VariableKind::String => {
+                    anyhow::bail!("input {name} is a String, which a CSV input cannot set")
+                }
+            })
+        })
+        .collect()
 }
 
 /// Writes with `write` to `path` atomically, or to standard output.

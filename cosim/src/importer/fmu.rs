@@ -6,7 +6,7 @@ use std::sync::atomic::AtomicUsize;
 use std::sync::Arc;
 
 use super::unpacked::UnpackedDir;
-use model_description::{CoSimulation, ModelDescription, ScalarVariable};
+use model_description::{CoSimulation, Finding, ModelDescription, ScalarVariable};
 
 use super::archive::{self, ArchiveLimits};
 use super::error::{ImportError, Result};
@@ -35,6 +35,8 @@ pub(crate) struct Shared {
     pub(crate) path: PathBuf,
     pub(crate) co_simulation: CoSimulation,
     pub(crate) resource_uri: String,
+    /// What validation found that does not refuse the FMU.
+    pub(crate) findings: Vec<Finding>,
     /// Number of live instances (for `canBeInstantiatedOnlyOncePerProcess`).
     pub(crate) instances: AtomicUsize,
     dir: UnpackedDir,
@@ -53,9 +55,26 @@ impl Fmu {
 
     /// Like [`Fmu::open`], with explicit limits for unpacking.
     pub fn open_with_limits(path: impl AsRef<Path>, limits: &ArchiveLimits) -> Result<Self> {
+        Self::open_with(
+            path,
+            &OpenOptions {
+                limits: *limits,
+                strict: false,
+            },
+        )
+    }
+
+    /// Like [`Fmu::open`], with explicit [`OpenOptions`]. A model description that breaks
+    /// a rule of FMI 2.0 which makes a simulation impossible or unsafe is refused; one that
+    /// breaks only other rules opens, with each finding logged as a warning that names the
+    /// rule and the variable (see [`Fmu::findings`]), unless `strict` refuses it too.
+    pub fn open_with(path: impl AsRef<Path>, options: &OpenOptions) -> Result<Self> {
         let path = path.as_ref();
-        let dir = archive::unpack(path, limits)?;
-        let description = read_description(path, dir.path())?;
+        let dir = archive::unpack(path, &options.limits)?;
+        let (description, findings) = read_description(path, dir.path(), options.strict)?;
+        for finding in &findings {
+            log::warn!("{}: {finding}", path.display());
+        }
         let Some(co_simulation) = description.co_simulation().cloned() else {
             return Err(ImportError::NotCoSimulation {
                 path: path.to_owned(),
@@ -82,6 +101,7 @@ impl Fmu {
                 library,
                 index: VariableIndex::new(&description),
                 description,
+                findings,
                 co_simulation,
                 instances: AtomicUsize::new(0),
                 path: path.to_owned(),
@@ -94,6 +114,12 @@ impl Fmu {
     /// The parsed and validated model description.
     pub fn model_description(&self) -> &ModelDescription {
         &self.shared.description
+    }
+
+    /// What validation found in the model description that did not refuse the FMU (broken
+    /// rules of FMI 2.0 that leave a simulation well defined), in document order.
+    pub fn findings(&self) -> &[Finding] {
+        &self.shared.findings
     }
 
     /// The `CoSimulation` capabilities (always present in an opened FMU).
@@ -224,8 +250,38 @@ impl std::fmt::Debug for Fmu {
     }
 }
 
-/// Reads, version-checks and parses `modelDescription.xml` from the unpacked directory.
-fn read_description(fmu: &Path, dir: &Path) -> Result<ModelDescription> {
+/// How [`Fmu::open_with`] opens an FMU.
+#[derive(Debug, Clone, Default)]
+pub struct OpenOptions {
+    /// Limits for unpacking the archive.
+    pub limits: ArchiveLimits,
+    /// Refuse a model description that breaks any rule of FMI 2.0, not only one that makes
+    /// a simulation impossible or unsafe.
+    pub strict: bool,
+}
+
+/// Reads, version-checks and parses `modelDescription.xml` from the unpacked directory;
+/// returns the findings that do not refuse it (none when `strict`, which refuses any).
+fn read_description(
+    fmu: &Path,
+    dir: &Path,
+    strict: bool,
+) -> Result<(ModelDescription, Vec<Finding>)> {
+    let xml = read_description_text(fmu, dir)?;
+    let read = if strict {
+        ModelDescription::parse(&xml).map(|md| (md, Vec::new()))
+    } else {
+        ModelDescription::read(&xml)
+    };
+    read.map_err(|source| ImportError::ModelDescription {
+        path: fmu.to_owned(),
+        source,
+    })
+}
+
+/// The text of `modelDescription.xml` in the unpacked directory `dir` of `fmu`, checked to
+/// be UTF-8 and, when it declares one, of an FMI 2.x `fmiVersion`.
+pub(crate) fn read_description_text(fmu: &Path, dir: &Path) -> Result<String> {
     let file = dir.join("modelDescription.xml");
     if !file.is_file() {
         return Err(ImportError::MissingModelDescription {
@@ -248,10 +304,7 @@ fn read_description(fmu: &Path, dir: &Path) -> Result<ModelDescription> {
             });
         }
     }
-    ModelDescription::parse(&xml).map_err(|source| ImportError::ModelDescription {
-        path: fmu.to_owned(),
-        source,
-    })
+    Ok(xml)
 }
 
 /// The `fmiVersion` attribute of the root element, found without a full parse so that FMI 1.0

@@ -44,6 +44,7 @@ mod logger;
 mod state;
 mod status;
 mod unpacked;
+mod validation;
 mod variables;
 
 pub use archive::ArchiveLimits;
@@ -53,13 +54,14 @@ pub(crate) use archive::{
     unpack as unpack_archive,
 };
 pub use error::{ImportError, Result};
-pub use fmu::Fmu;
+pub use fmu::{Fmu, OpenOptions};
 pub use instance::{Instance, InstanceOptions, InstanceState, StatusKind};
 pub use library::{FMI2_CS_FUNCTIONS, PLATFORM};
 pub use logger::{LogHook, LogMessage, LOG_TARGET, RECENT_LOG_CAPACITY};
 pub use state::FmuState;
 pub use status::Status;
 pub use unpacked::UnpackedDir;
+pub use validation::{validate, Validation};
 /// Typed parsing of a value for a variable of a model description (used by the system master).
 pub(crate) use variables::parse_value;
 pub use variables::{Assignment, Value, ValueType, VariableRefs};

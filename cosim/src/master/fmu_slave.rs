@@ -1,8 +1,10 @@
-//! [`FmuSlave`]: an FMU instance as a [`Slave`], with named real inputs and outputs, the
-//! parameters applied before initialization, and two ways back to the initial state.
+//! [`FmuSlave`]: an FMU instance as a [`Slave`], with named inputs and outputs (Real,
+//! Integer, Enumeration or Boolean, as `f64`s: see [`MixedRefs`]), the parameters applied
+//! before initialization, and two ways back to the initial state.
 
+use super::mixed_refs::MixedRefs;
 use super::slave::{Slave, SlaveError};
-use crate::importer::{Assignment, Fmu, FmuState, ImportError, Instance, ValueType, VariableRefs};
+use crate::importer::{Assignment, Fmu, FmuState, ImportError, Instance};
 use model_description::Causality;
 use std::fmt;
 use std::str::FromStr;
@@ -57,9 +59,11 @@ impl FromStr for Restart {
 /// How an [`FmuSlave`] is set up.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SlaveSetup {
-    /// Real inputs, in the order [`Slave::set_inputs`] takes them (causality input).
+    /// Inputs (Real, Integer, Enumeration or Boolean), in the order [`Slave::set_inputs`]
+    /// takes them (causality input).
     pub inputs: Vec<String>,
-    /// Real outputs, in the order [`Slave::get_outputs`] fills them (any real variable).
+    /// Variables read as outputs (any Real, Integer, Enumeration or Boolean variable), in
+    /// the order [`Slave::get_outputs`] fills them.
     pub outputs: Vec<String>,
     /// Values set after instantiation, before initialization (applied in order, so a later
     /// assignment of the same variable wins).
@@ -72,11 +76,11 @@ pub struct SlaveSetup {
     pub restart: Restart,
 }
 
-/// An initialized FMU instance driven through named real inputs and outputs.
+/// An initialized FMU instance driven through named inputs and outputs.
 pub struct FmuSlave {
     instance: Instance,
-    inputs: VariableRefs,
-    outputs: VariableRefs,
+    inputs: MixedRefs,
+    outputs: MixedRefs,
     setup: SlaveSetup,
     initial: Option<FmuState>,
 }
@@ -84,7 +88,7 @@ pub struct FmuSlave {
 impl FmuSlave {
     /// Instantiates `fmu` as `name`, applies the parameters, initializes, and (for
     /// [`Restart::RestoreState`]) saves the initial state. Errors name the variable that is
-    /// unknown, not a Real, or not an input, a parameter assignment of one of the inputs
+    /// unknown, a String, or not an input, a parameter assignment of one of the inputs
     /// (which [`Slave::set_inputs`] overwrites at every communication point), and the FMI
     /// call that failed.
     pub fn new(fmu: &Fmu, name: &str, setup: SlaveSetup) -> Result<Self, ImportError> {
@@ -105,8 +109,8 @@ impl FmuSlave {
                 when,
             });
         }
-        let inputs = fmu.refs(ValueType::Real, &str_refs(&setup.inputs))?;
-        let outputs = fmu.refs(ValueType::Real, &str_refs(&setup.outputs))?;
+        let inputs = MixedRefs::new(fmu, &setup.inputs)?;
+        let outputs = MixedRefs::new(fmu, &setup.outputs)?;
         let instance = fmu.instantiate(name, false)?;
         let mut slave = Self {
             instance,
@@ -142,11 +146,6 @@ impl FmuSlave {
     }
 }
 
-/// The names as `&str`s.
-fn str_refs(names: &[String]) -> Vec<&str> {
-    names.iter().map(String::as_str).collect()
-}
-
 impl Slave for FmuSlave {
     fn n_inputs(&self) -> usize {
         self.inputs.len()
@@ -157,7 +156,7 @@ impl Slave for FmuSlave {
     }
 
     fn set_inputs(&mut self, u: &[f64]) -> Result<(), SlaveError> {
-        Ok(self.instance.set_reals(&self.inputs, u)?)
+        Ok(self.inputs.set(&mut self.instance, u)?)
     }
 
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), SlaveError> {
@@ -167,7 +166,7 @@ impl Slave for FmuSlave {
     }
 
     fn get_outputs(&mut self, y: &mut [f64]) -> Result<(), SlaveError> {
-        Ok(self.instance.get_reals(&self.outputs, y)?)
+        Ok(self.outputs.get(&mut self.instance, y)?)
     }
 
     fn restart(&mut self) -> Result<(), SlaveError> {

@@ -1,7 +1,10 @@
 //! Input signals for plain simulation, read from CSV (`time,<input names>`) and evaluated the
-//! way FMPy's `Input` class does for continuous real inputs: linear interpolation between
+//! way FMPy's `Input` class does: for continuous Real inputs, linear interpolation between
 //! samples, the first value held before the first sample and the last held after the last,
-//! and at a repeated time (a step in the signal) the value after the step.
+//! and at a repeated time (a step in the signal) the value after the step; for discrete ones
+//! (Integer, Enumeration, Boolean, and Reals of variability discrete or tunable, see
+//! [`InputKind`]), the value of the last sample at or before t (within FMPy's
+//! `math.isclose`, a relative 1e-9), held until the next.
 
 use std::path::{Path, PathBuf};
 
@@ -29,13 +32,40 @@ pub enum InputError {
     },
 }
 
+/// What an input column feeds, which decides how its cells are checked and how it is
+/// applied between samples.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum InputKind {
+    /// A continuous Real: interpolated linearly.
+    Continuous,
+    /// A Real of variability discrete or tunable: the last sample, held.
+    DiscreteReal,
+    /// An Integer or Enumeration: the last sample, held; cells are whole 32-bit numbers.
+    Integer,
+    /// A Boolean: the last sample, held; cells are 0, 1, `true` or `false` (any case).
+    Boolean,
+}
+
+/// FMPy's `math.isclose` of time points (relative tolerance 1e-9, no absolute one).
+fn isclose(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-9 * a.abs().max(b.abs())
+}
+
 /// Sampled input signals: a non-decreasing time column and one value column per input.
 #[derive(Debug, Clone, PartialEq)]
 pub struct InputTable {
     names: Vec<String>,
     time: Vec<f64>,
-    /// `values[c][i]`: column c at sample i.
+    /// `values[c][i]`: column c at sample i (`true`/`false` read as 1 and 0).
     values: Vec<Vec<f64>>,
+    /// How each column is applied (all [`InputKind::Continuous`] until [`Self::with_kinds`]).
+    kinds: Vec<InputKind>,
+    /// The file line of each sample, for messages.
+    lines: Vec<u64>,
+    /// Per column, the line of the first `true`/`false` cell, if any.
+    literal_booleans: Vec<Option<u64>>,
+    /// Where the table was read from, for messages.
+    source: PathBuf,
 }
 
 impl InputTable {
@@ -52,11 +82,54 @@ impl InputTable {
 
     /// Parses CSV `text` as [`InputTable::from_csv`] does; `source` names it in errors.
     pub fn from_csv_text(text: &str, source: &Path) -> Result<Self, InputError> {
-        Self::parse(text).map_err(|(line, reason)| InputError::Malformed {
+        let mut table = Self::parse(text).map_err(|(line, reason)| InputError::Malformed {
             path: source.to_owned(),
             line,
             reason,
-        })
+        })?;
+        table.source = source.to_owned();
+        Ok(table)
+    }
+
+    /// The table with column `c` applied as `kinds[c]` says, after checking that every cell
+    /// of an Integer column is a whole 32-bit number and of a Boolean column 0 or 1, and that
+    /// only Boolean columns have `true`/`false` cells; errors name the file, the line and the
+    /// column. `kinds` has one entry per column (see [`Self::names`]).
+    pub fn with_kinds(mut self, kinds: &[InputKind]) -> Result<Self, InputError> {
+        assert_eq!(kinds.len(), self.names.len(), "one input kind per column");
+        for (c, &kind) in kinds.iter().enumerate() {
+            let name = &self.names[c];
+            let bad = |line: u64, reason: String| InputError::Malformed {
+                path: self.source.clone(),
+                line,
+                reason,
+            };
+            if let (Some(line), false) = (self.literal_booleans[c], kind == InputKind::Boolean) {
+                return Err(bad(
+                    line,
+                    format!("{name} is not a Boolean input, but the cell is true or false"),
+                ));
+            }
+            for (&v, &line) in self.values[c].iter().zip(&self.lines) {
+                let fits = match kind {
+                    InputKind::Continuous | InputKind::DiscreteReal => true,
+                    InputKind::Integer => {
+                        v.fract() == 0.0 && (f64::from(i32::MIN)..=f64::from(i32::MAX)).contains(&v)
+                    }
+                    InputKind::Boolean => v == 0.0 || v == 1.0,
+                };
+                if !fits {
+                    let what = if kind == InputKind::Integer {
+                        "an Integer input takes whole numbers of 32 bits"
+                    } else {
+                        "a Boolean input takes 0, 1, true or false"
+                    };
+                    return Err(bad(line, format!("{name} = {v}: {what}")));
+                }
+            }
+        }
+        self.kinds = kinds.to_vec();
+        Ok(self)
     }
 
     /// Parses CSV text (see [`InputTable::from_csv`]); errors carry line and reason.
@@ -88,7 +161,9 @@ impl InputTable {
             }
         }
         let mut time = Vec::new();
+        let mut lines = Vec::new();
         let mut values = vec![Vec::new(); columns.len() - 1];
+        let mut literal_booleans = vec![None; columns.len() - 1];
         for record in reader.records() {
             let record = record.map_err(|e| {
                 let line = e.position().map_or(0, |p| p.line());
@@ -106,10 +181,22 @@ impl InputTable {
                     ),
                 ));
             }
+            lines.push(line);
             for (c, cell) in record.iter().enumerate() {
-                let v: f64 = cell
-                    .parse()
-                    .map_err(|_| (line, format!("{} `{cell}` is not a number", columns[c])))?;
+                let literal = match cell.to_ascii_lowercase().as_str() {
+                    "true" if c > 0 => Some(1.0),
+                    "false" if c > 0 => Some(0.0),
+                    _ => None,
+                };
+                if literal.is_some() {
+                    literal_booleans[c - 1].get_or_insert(line);
+                }
+                let v: f64 = match literal {
+                    Some(v) => v,
+                    None => cell
+                        .parse()
+                        .map_err(|_| (line, format!("{} `{cell}` is not a number", columns[c])))?,
+                };
                 if !v.is_finite() {
                     return Err((line, format!("{} = {cell} is not finite", columns[c])));
                 }
@@ -132,9 +219,13 @@ impl InputTable {
             return Err((2, "no data rows".into()));
         }
         Ok(Self {
+            kinds: vec![InputKind::Continuous; values.len()],
             names: columns[1..].to_vec(),
             time,
             values,
+            lines,
+            literal_booleans,
+            source: PathBuf::new(),
         })
     }
 
@@ -164,11 +255,24 @@ impl InputTable {
         if i0 == n {
             return column(n - 1, out);
         }
+        // Discrete columns: the last sample at or before t (FMPy's after-event rule).
+        let mut last = i0 - 1;
+        while last + 1 < n && (time[last + 1] < t || isclose(t, time[last + 1])) {
+            last += 1;
+        }
+        let discrete = |out: &mut [f64]| {
+            for ((o, col), kind) in out.iter_mut().zip(&self.values).zip(&self.kinds) {
+                if *kind != InputKind::Continuous {
+                    *o = col[last];
+                }
+            }
+        };
         if t == time[i0] && i0 < n - 1 && time[i0] == time[i0 + 1] {
             while i0 < n - 1 && time[i0] == time[i0 + 1] {
                 i0 += 1;
             }
-            return column(i0, out);
+            column(i0, out);
+            return discrete(out);
         }
         let (i0, i1) = (i0 - 1, i0);
         let (t0, t1) = (time[i0], time[i1]);
@@ -178,6 +282,7 @@ impl InputTable {
         for (o, col) in out.iter_mut().zip(&self.values) {
             *o = w0 * col[i0] + w1 * col[i1];
         }
+        discrete(out);
     }
 }
 

@@ -9,6 +9,8 @@ pub mod fmu_slave;
 pub mod ilc;
 pub mod input;
 pub mod laws;
+pub mod mixed_refs;
+pub mod recording;
 pub mod simulate;
 mod slave;
 
@@ -18,5 +20,7 @@ pub use fmu_slave::{FmuSlave, Restart, SlaveSetup};
 pub use ilc::{IlcExperiment, RunSummary, TrialOutcome};
 pub use input::{InputError, InputTable};
 pub use laws::{law_params, set_law_param, LawError, LawFactory, LawSpec, Laws, LAW_PARAM_PREFIX};
-pub use simulate::{recorded_outputs, simulate, SimulationSpec};
+pub use mixed_refs::MixedRefs;
+pub use recording::{recorded_outputs, recorded_variables, Recorded};
+pub use simulate::{simulate, SimulationSpec};
 pub use slave::{Slave, SlaveError};

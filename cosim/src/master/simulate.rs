@@ -14,9 +14,8 @@
 use super::error::MasterError;
 use super::input::InputTable;
 use super::slave::Slave;
-use crate::importer::{Fmu, ValueType};
+use crate::importer::Fmu;
 use controller::MAX_STEPS;
-use model_description::Causality;
 
 /// The fraction of a step within which two communication points count as equal.
 const CLOSE: f64 = 1e-9;
@@ -97,24 +96,6 @@ impl SimulationSpec {
         }
         Ok(())
     }
-}
-
-/// The Real outputs of `fmu` (causality output) in model-description order: what
-/// `cosim simulate` records. An output of another type is skipped with a warning.
-pub fn recorded_outputs(fmu: &Fmu) -> Vec<String> {
-    fmu.model_description()
-        .model_variables
-        .iter()
-        .filter(|v| v.causality == Causality::Output)
-        .filter(|v| {
-            let real = ValueType::of(v.kind()) == ValueType::Real;
-            if !real {
-                log::warn!("output {} is not a Real and is not recorded", v.name);
-            }
-            real
-        })
-        .map(|v| v.name.clone())
-        .collect()
 }
 
 /// Whether communication points `a` and `b` count as the same with communication step `step`:

@@ -7,7 +7,7 @@ pub mod results;
 pub mod summary;
 pub mod trial_csv;
 
-pub use result_csv::{write_result_csv, FMPY_SIGNIFICANT_DIGITS};
+pub use result_csv::{write_result_csv, ColumnKind, RealFormat};
 pub use results::{is_sampled_trial, ResultsDir, ResultsError};
 pub use summary::SummaryRow;
 pub use trial_csv::Measured;

@@ -1,23 +1,60 @@
 //! Simulation results as CSV in FMPy's `write_csv` format: a header of double-quoted column
-//! names (`"time","q1",...`), comma-separated rows, `\n` line ends, and numbers formatted
-//! with `%g` (six significant digits) unless more digits are asked for.
+//! names (`"time","q1",...`), comma-separated rows and `\n` line ends. Each value is written
+//! as FMPy 0.3.32 writes it (`str()` of the numpy value): a Real as the shortest text that
+//! reads back to the same double (`1.8495471578750478`, `1e-05`, `0.0`), or `%.<N>g` when
+//! `--digits N` asks for it; an Integer as a whole number (`-3`); a Boolean as `True` or
+//! `False`.
 
-use super::number::push_g;
+use super::number::{push_g, push_shortest};
+use std::fmt::Write as _;
 use std::io::{self, Write};
 
-/// FMPy's number format: `%g`, six significant digits.
-pub const FMPY_SIGNIFICANT_DIGITS: usize = 6;
+/// The FMI base type of a result column, which decides how its values are written.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ColumnKind {
+    /// A Real (and the time column).
+    Real,
+    /// An Integer or Enumeration, held exactly in the row's `f64`.
+    Integer,
+    /// A Boolean, 0 or 1 in the row's `f64`.
+    Boolean,
+}
+
+/// How Real values are written.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RealFormat {
+    /// The shortest text that reads back to the same double, as FMPy 0.3.32 writes it.
+    Shortest,
+    /// C's `%.<N>g` with N significant digits.
+    Significant(usize),
+}
+
+impl RealFormat {
+    /// `--digits N` as given on a command line: `%.<N>g` with N, else the shortest form.
+    pub fn from_digits(digits: Option<u8>) -> Self {
+        digits.map_or(Self::Shortest, |n| Self::Significant(usize::from(n)))
+    }
+}
 
 /// Writes `names` as the header and `rows` (each as long as `names`) to `out` in FMPy's CSV
-/// format, numbers as `%.<significant>g`.
+/// format, column `i` written as `kinds[i]` and Reals as `format` says.
 ///
-/// Errors if a row's length differs from the header's, naming the row.
+/// Errors if `kinds` or a row has another length than the header, naming the row.
 pub fn write_result_csv(
     out: &mut dyn Write,
     names: &[String],
+    kinds: &[ColumnKind],
     rows: &[Vec<f64>],
-    significant: usize,
+    format: RealFormat,
 ) -> io::Result<()> {
+    let invalid = |message: String| io::Error::new(io::ErrorKind::InvalidInput, message);
+    if kinds.len() != names.len() {
+        return Err(invalid(format!(
+            "{} column kinds for {} columns",
+            kinds.len(),
+            names.len()
+        )));
+    }
     let mut line = String::new();
     for (i, name) in names.iter().enumerate() {
         if i > 0 {
@@ -31,21 +68,18 @@ pub fn write_result_csv(
     out.write_all(line.as_bytes())?;
     for (r, row) in rows.iter().enumerate() {
         if row.len() != names.len() {
-            return Err(io::Error::new(
-                io::ErrorKind::InvalidInput,
-                format!(
-                    "result row {r} has {} values but there are {} columns",
-                    row.len(),
-                    names.len()
-                ),
-            ));
+            return Err(invalid(format!(
+                "result row {r} has {} values but there are {} columns",
+                row.len(),
+                names.len()
+            )));
         }
         line.clear();
-        for (i, &v) in row.iter().enumerate() {
+        for (i, (&v, kind)) in row.iter().zip(kinds).enumerate() {
             if i > 0 {
                 line.push(',');
             }
-            push_g(&mut line, v, significant);
+            push_value(&mut line, v, *kind, format);
         }
         line.push('\n');
         out.write_all(line.as_bytes())?;
@@ -53,26 +87,72 @@ pub fn write_result_csv(
     Ok(())
 }
 
+/// Appends one value of a column of `kind`.
+fn push_value(line: &mut String, v: f64, kind: ColumnKind, format: RealFormat) {
+    match (kind, format) {
+        (ColumnKind::Real, RealFormat::Shortest) => push_shortest(line, v),
+        (ColumnKind::Real, RealFormat::Significant(n)) => push_g(line, v, n),
+        // An fmi2Integer is an i32, which an f64 holds exactly.
+        (ColumnKind::Integer, _) => {
+            let _ = write!(line, "{}", v as i64);
+        }
+        (ColumnKind::Boolean, _) => line.push_str(if v != 0.0 { "True" } else { "False" }),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    #[test]
-    fn header_quoted_numbers_percent_g() {
-        let names = vec!["time".to_owned(), "q1".to_owned()];
-        let rows = vec![vec![0.0, -1.0], vec![0.001, -0.999_980_260_856_137]];
+    fn csv(kinds: &[ColumnKind], rows: &[Vec<f64>], format: RealFormat) -> String {
+        let names: Vec<String> = (0..kinds.len()).map(|i| format!("c{i}")).collect();
         let mut out = Vec::new();
-        write_result_csv(&mut out, &names, &rows, FMPY_SIGNIFICANT_DIGITS).unwrap();
+        write_result_csv(&mut out, &names, kinds, rows, format).unwrap();
+        String::from_utf8(out).unwrap()
+    }
+
+    #[test]
+    fn header_quoted_values_as_fmpy_writes_them() {
+        use ColumnKind::{Boolean, Integer, Real};
+        let rows = vec![
+            vec![0.0, -1.0, 3.0, 1.0],
+            vec![0.001, -0.999_980_260_856_137, -7.0, 0.0],
+        ];
         assert_eq!(
-            String::from_utf8(out).unwrap(),
-            "\"time\",\"q1\"\n0,-1\n0.001,-0.99998\n"
+            csv(&[Real, Real, Integer, Boolean], &rows, RealFormat::Shortest),
+            "\"c0\",\"c1\",\"c2\",\"c3\"\n0.0,-1.0,3,True\n0.001,-0.999980260856137,-7,False\n"
+        );
+        assert_eq!(
+            csv(
+                &[Real, Real, Integer, Boolean],
+                &rows,
+                RealFormat::Significant(6)
+            ),
+            "\"c0\",\"c1\",\"c2\",\"c3\"\n0,-1,3,True\n0.001,-0.99998,-7,False\n"
         );
     }
 
     #[test]
-    fn ragged_row_is_an_error_naming_it() {
+    fn ragged_rows_and_kinds_are_errors_naming_them() {
         let names = vec!["time".to_owned(), "q1".to_owned()];
-        let err = write_result_csv(&mut Vec::new(), &names, &[vec![0.0]], 6).unwrap_err();
+        let kinds = [ColumnKind::Real; 2];
+        let err = write_result_csv(
+            &mut Vec::new(),
+            &names,
+            &kinds,
+            &[vec![0.0]],
+            RealFormat::Shortest,
+        )
+        .unwrap_err();
         assert!(err.to_string().contains("row 0"), "{err}");
+        let err = write_result_csv(
+            &mut Vec::new(),
+            &names,
+            &kinds[..1],
+            &[],
+            RealFormat::Shortest,
+        )
+        .unwrap_err();
+        assert!(err.to_string().contains("1 column kinds for 2"), "{err}");
     }
 }

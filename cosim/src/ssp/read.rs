@@ -40,13 +40,14 @@ pub(crate) fn read_ssd(
     reader.structure(ssd)
 }
 
-/// The file's content as UTF-8 text.
+/// The file's content as UTF-8 text, checked to be well-formed XML 1.0
+/// ([`model_description::check_well_formed`]).
 fn read_text(file: &Path) -> Result<String> {
     let bytes = std::fs::read(file).map_err(|source| SspError::Io {
         path: file.to_owned(),
         source,
     })?;
-    String::from_utf8(bytes).map_err(|e| {
+    let text = String::from_utf8(bytes).map_err(|e| {
         let valid = e.utf8_error().valid_up_to();
         let text = String::from_utf8_lossy(&e.as_bytes()[..valid]).into_owned();
         SspError::Syntax {
@@ -54,7 +55,14 @@ fn read_text(file: &Path) -> Result<String> {
             position: Position::of_offset(&text, valid),
             reason: "the file is not valid UTF-8".to_owned(),
         }
-    })
+    })?;
+    let body = text.strip_prefix('\u{feff}').unwrap_or(&text);
+    model_description::check_well_formed(body).map_err(|e| SspError::Syntax {
+        file: file.to_owned(),
+        position: e.position,
+        reason: e.message,
+    })?;
+    Ok(text)
 }
 
 fn deserialize<T: DeserializeOwned>(text: &str, file: &Path) -> Result<T> {
