@@ -315,6 +315,58 @@ mod tests {
     }
 
     #[test]
+    fn discrete_columns_hold_the_last_row_at_or_before_t() {
+        let t = table("time,u,n,b\n0,0,1,false\n1,10,3,TRUE\n2,20,-2,0\n")
+            .with_kinds(&[
+                InputKind::Continuous,
+                InputKind::Integer,
+                InputKind::Boolean,
+            ])
+            .unwrap();
+        let at = |time: f64| {
+            let mut out = [f64::NAN; 3];
+            t.values_at(time, &mut out);
+            out
+        };
+        assert_eq!(at(-1.0), [0.0, 1.0, 0.0]);
+        assert_eq!(at(0.5), [5.0, 1.0, 0.0]);
+        assert_eq!(at(1.0), [10.0, 3.0, 1.0]);
+        // Within FMPy's isclose (relative 1e-9) of a sample counts as at it.
+        assert_eq!(at(2.0 - 1e-10)[1..], [-2.0, 0.0]);
+        assert_eq!(at(1.999)[1..], [3.0, 1.0]);
+        assert_eq!(at(9.0), [20.0, -2.0, 0.0]);
+    }
+
+    #[test]
+    fn integer_and_boolean_cells_are_checked_naming_file_line_and_column() {
+        let kinds = [InputKind::Integer, InputKind::Boolean];
+        for (text, line, want) in [
+            (
+                "time,n,b\n0,1,0\n1,1.5,0\n",
+                3,
+                "n = 1.5: an Integer input takes whole numbers",
+            ),
+            (
+                "time,n,b\n0,1,2\n",
+                2,
+                "b = 2: a Boolean input takes 0, 1, true or false",
+            ),
+            ("time,n,b\n0,3e9,1\n", 2, "n = 3000000000"),
+            ("time,n,b\n0,true,1\n", 2, "n is not a Boolean input"),
+        ] {
+            let err = InputTable::from_csv_text(text, Path::new("in.csv"))
+                .unwrap()
+                .with_kinds(&kinds)
+                .unwrap_err()
+                .to_string();
+            assert!(
+                err.contains(&format!("in.csv, line {line}: ")) && err.contains(want),
+                "{text:?}: {err}"
+            );
+        }
+    }
+
+    #[test]
     fn a_single_row_is_held() {
         let t = table("time,u\n0.5,3\n");
         assert_eq!(at(&t, 0.0), 3.0);
