@@ -36,7 +36,9 @@ fn undated_description(guid: &str) -> ModelDescription {
             version: env!("CARGO_PKG_VERSION"),
             license: env!("CARGO_PKG_LICENSE"),
             co_simulation: CoSimulation {
-                can_handle_variable_communication_step_size: true,
+                // Every step must end on the grid of the learned table, so the FMU cannot
+                // take the steps of any size that this flag promises.
+                can_handle_variable_communication_step_size: false,
                 can_not_use_memory_management_functions: true,
                 can_get_and_set_fmu_state: true,
                 can_serialize_fmu_state: true,

@@ -31,6 +31,7 @@ commands:
                    tests/python); stops at the first failure; --only runs one stage:
                    {test_stages}
   demo [--trials N]
+                   install what the build needs as setup does (libclang-dev, fonts-dejavu-core),
                    build the FMU and cosim, run ILC for the paper's two friction cases into
                    results/ and print the errors of trials 1, 10, 50, 100 (N defaults to 100)
   bench [--quick]  benchmarks (criterion, FMPy, scipy, cosim sweep) and one table of the

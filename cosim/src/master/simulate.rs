@@ -14,8 +14,7 @@
 use super::error::MasterError;
 use super::input::InputTable;
 use super::slave::Slave;
-use fmi_import::{Fmu, ValueType};
-use model_description::Causality;
+use fmi_import::Fmu;
 
 /// The most communication steps a simulation may have. Every step is a row of the result,
 /// which is kept in memory, so a step far too small is refused before the run instead of
@@ -100,24 +99,6 @@ impl SimulationSpec {
         }
         Ok(())
     }
-}
-
-/// The Real outputs of `fmu` (causality output) in model-description order: what
-/// `cosim simulate` records. An output of another type is skipped with a warning.
-pub fn recorded_outputs(fmu: &Fmu) -> Vec<String> {
-    fmu.model_description()
-        .model_variables
-        .iter()
-        .filter(|v| v.causality == Causality::Output)
-        .filter(|v| {
-            let real = ValueType::of(v.kind()) == ValueType::Real;
-            if !real {
-                log::warn!("output {} is not a Real and is not recorded", v.name);
-            }
-            real
-        })
-        .map(|v| v.name.clone())
-        .collect()
 }
 
 /// Whether communication points `a` and `b` count as the same with communication step `step`:

@@ -5,6 +5,7 @@ mod cli_commands;
 mod cli_errors;
 mod ilc_loop;
 mod ilc_resume;
+mod importer_findings;
 mod reliability_kill;
 mod reliability_multi_fmu;
 mod reliability_threads;

@@ -11,12 +11,8 @@
 //! error_l1(1); friction only moves v*, not the rate. Every trial must also improve on the
 //! previous one (all modes contract).
 
-use controller::{IlcController, IlcSettings, PaperTrajectory};
-use cosim::master::IlcExperiment;
 use ilcosim_tests::paper_error_l1;
 use plant_fmu::physics::FrictionModel;
-use std::sync::atomic::AtomicBool;
-use std::sync::Arc;
 
 /// Per-trial contraction bound of the slowest mode (joint 1 at 1 Hz, rounded up).
 const CONTRACTION: f64 = 0.93;

@@ -7,12 +7,8 @@
 //! `ilc_convergence.rs`) 99 updates alone would give 0.92^99 ≈ 2.6e-4, so the target leaves
 //! room for the residual the zero-order hold leaves near t = 0.
 
-use controller::{IlcController, IlcSettings, PaperTrajectory};
-use cosim::master::IlcExperiment;
 use ilcosim_tests::paper_error_l1;
 use plant_fmu::physics::FrictionModel;
-use std::sync::atomic::AtomicBool;
-use std::sync::Arc;
 
 fn check(friction: FrictionModel) {
     let e = paper_error_l1(friction, 400);
