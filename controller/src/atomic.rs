@@ -1,7 +1,9 @@
 //! Atomic file writes: write a temporary file in the target's directory, fsync it, rename
 //! it over the target. Readers see either the old or the complete new file, never a part.
 //! What is not a file is not replaced: a symbolic link is followed to the file it names,
-//! and a device, FIFO or socket (`/dev/null`, a named pipe) is written to.
+//! and a device, FIFO or socket (`/dev/null`, a named pipe) is written to. A write may skip
+//! the fsyncs ([`Flush::PageCache`]) when its caller makes the content durable later
+//! ([`sync_file`], [`sync_dir`]), as a database commits a group of transactions with one fsync.
 //!
 //! Also the list of this process's temporary files and directories ([`list_temporary`]):
 //! the temporary file of each write in progress, and whatever else a caller lists (cosim's
@@ -63,16 +65,54 @@ pub fn remove_if_present(path: &Path) -> io::Result<()> {
     }
 }
 
+/// How far an atomic write waits for its content to reach the disk.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Flush {
+    /// fsync the new file before it is renamed over the target, and the directory after:
+    /// once the write returns, the new content survives a crash of the operating system or
+    /// a power loss.
+    Disk,
+    /// Rename without fsync: the new content is in the page cache, so it survives the end of
+    /// the process (SIGKILL included), but after a crash of the operating system or a power
+    /// loss the file may hold its old content, the new one or, on some filesystems, nothing
+    /// at all, until [`sync_file`] of the file and [`sync_dir`] of its directory have returned.
+    PageCache,
+}
+
+/// fsyncs the file `path`: its content reaches the disk.
+pub fn sync_file(path: &Path) -> io::Result<()> {
+    File::open(path)?.sync_all()
+}
+
+/// fsyncs the directory `dir` (best effort: not every filesystem can), so that the names
+/// created, renamed or removed in it persist.
+pub fn sync_dir(dir: &Path) {
+    if let Ok(d) = File::open(dir) {
+        let _ = d.sync_all();
+    }
+}
+
+/// Writes `path` atomically with the bytes `write` produces, durably
+/// ([`write_atomically_with`] and [`Flush::Disk`]).
+pub fn write_atomically(
+    path: &Path,
+    write: impl FnOnce(&mut dyn Write) -> io::Result<()>,
+) -> Result<()> {
+    write_atomically_with(path, Flush::Disk, write)
+}
+
 /// Writes `path` atomically with the bytes `write` produces.
 ///
 /// The content goes to a hidden temporary file `.<name>.tmp-<pid>-<n>` in the same
-/// directory as the file, which is flushed and fsynced, then renamed over it; the directory
-/// is then fsynced (best effort) so the rename is durable. If `write` or any step fails, the
-/// temporary file is removed and the file is left as it was. A symbolic link at `path`
-/// stays and the file it names (which need not exist yet) is replaced; a device, FIFO or
-/// socket at `path` is opened and written to, since it has no content to keep.
-pub fn write_atomically(
+/// directory as the file, which is flushed and (with [`Flush::Disk`]) fsynced, then renamed
+/// over it; with [`Flush::Disk`] the directory is then fsynced (best effort) so the rename
+/// is durable. If `write` or any step fails, the temporary file is removed and the file is
+/// left as it was. A symbolic link at `path` stays and the file it names (which need not
+/// exist yet) is replaced; a device, FIFO or socket at `path` is opened and written to,
+/// since it has no content to keep.
+pub fn write_atomically_with(
     path: &Path,
+    flush: Flush,
     write: impl FnOnce(&mut dyn Write) -> io::Result<()>,
 ) -> Result<()> {
     let wrap = |source| ControllerError::Write {
@@ -86,7 +126,7 @@ pub fn write_atomically(
         Err(e) if e.kind() == io::ErrorKind::NotFound => link_target(path).map_err(wrap)?,
         Ok(_) | Err(_) => path.to_owned(),
     };
-    replace(&target, write).map_err(wrap)
+    replace(&target, flush, write).map_err(wrap)
 }
 
 /// Writes `path`, which is not a regular file, in place.
@@ -119,8 +159,12 @@ fn link_target(path: &Path) -> io::Result<PathBuf> {
     Err(io::Error::other("too many levels of symbolic links"))
 }
 
-/// Replaces the file `path` (not a link) atomically, as [`write_atomically`] describes.
-fn replace(path: &Path, write: impl FnOnce(&mut dyn Write) -> io::Result<()>) -> io::Result<()> {
+/// Replaces the file `path` (not a link) atomically, as [`write_atomically_with`] describes.
+fn replace(
+    path: &Path,
+    flush: Flush,
+    write: impl FnOnce(&mut dyn Write) -> io::Result<()>,
+) -> io::Result<()> {
     let name = path
         .file_name()
         .ok_or_else(|| io::Error::new(io::ErrorKind::InvalidInput, "the path has no file name"))?;
@@ -141,7 +185,9 @@ fn replace(path: &Path, write: impl FnOnce(&mut dyn Write) -> io::Result<()>) ->
         let mut out = BufWriter::new(file);
         write(&mut out)?;
         let file = out.into_inner().map_err(io::IntoInnerError::into_error)?;
-        file.sync_all()?;
+        if flush == Flush::Disk {
+            file.sync_all()?;
+        }
         drop(file);
         fs::rename(&tmp, path)
     })();
@@ -151,9 +197,8 @@ fn replace(path: &Path, write: impl FnOnce(&mut dyn Write) -> io::Result<()>) ->
     }
     unlist_temporary(&tmp);
     result?;
-    if let Ok(d) = File::open(&dir) {
-        // Durability of the rename; not all filesystems support fsync on directories.
-        let _ = d.sync_all();
+    if flush == Flush::Disk {
+        sync_dir(&dir);
     }
     Ok(())
 }

@@ -1,4 +1,5 @@
-//! `cargo xtask bench [--quick]`: the performance figures of issue 6 side by side in one table.
+//! `cargo xtask bench [--quick] [--only ilc]`: the performance figures of issues 6 and 20 side
+//! by side in one table.
 //!
 //! Runs, in order (figures go to `<target>/bench/`):
 //!
@@ -15,13 +16,20 @@
 //!    equations (`fmpy.txt`);
 //! 4. `cosim sweep` (release build) on 1 worker and on all cores in alternating pairs, timed
 //!    by the sweep itself (its `ran N sets in T s ...; peak RSS K kB` line) and checked to
-//!    give the same `sweep.csv`; ratio 5 is the median of the pair ratios.
+//!    give the same `sweep.csv`; ratio 5 is the median of the pair ratios;
+//! 5. `cosim ilc --friction stribeck --trials 1000` (release build, wall time of the process)
+//!    and the same trials in process (`cargo bench -p ilcosim-tests --bench ilc_batch`, which
+//!    times the trials alone), in alternating pairs, checked to end with the same error_l1
+//!    bit for bit: ratio 8; and `cosim ilc --q-filter 50` with 1000 and 2000 trials in
+//!    alternating pairs: ratio 9, the growth (the Q-filter keeps the law from diverging).
+//!    `--only ilc` runs only these rows.
 //!
 //! Then prints the table of medians and ratios against the issue's targets and writes it to
 //! `<target>/bench/table.txt`. `--quick` shortens every measurement (criterion: 0.5 s warm-up,
 //! 1.5 s measurement, 10 samples; fewer FMPy repetitions; the sweeps as in the full run) to
 //! finish in well under a minute once everything is built; its figures are noisier.
 
+use crate::demo::{parse_summary, TrialErrors};
 use crate::fmu;
 use crate::util::{self, Workspace};
 use anyhow::{bail, Context, Result};
@@ -29,21 +37,42 @@ use std::collections::HashMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
+use std::time::Instant;
 
 /// Options of `cargo xtask bench`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Options {
     /// Short measurements.
     pub quick: bool,
+    /// Which rows to run.
+    pub rows: Rows,
+}
+
+/// The rows `cargo xtask bench` runs.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Rows {
+    /// Every row.
+    #[default]
+    All,
+    /// Only the rows of `cosim ilc` (8 and 9; `--only ilc`).
+    Ilc,
 }
 
 /// Parses the arguments after `bench`.
 pub fn parse(rest: &[String]) -> Result<Options> {
     let mut options = Options::default();
-    for arg in rest {
+    let mut args = rest.iter();
+    while let Some(arg) = args.next() {
         match arg.as_str() {
             "--quick" => options.quick = true,
-            other => bail!("bench: unknown argument `{other}` (expected --quick)"),
+            "--only" => match args.next().map(String::as_str) {
+                Some("ilc") => options.rows = Rows::Ilc,
+                other => bail!(
+                    "bench: --only takes `ilc` (the rows of cosim ilc), got {}",
+                    other.map_or("nothing".to_owned(), |o| format!("`{o}`"))
+                ),
+            },
+            other => bail!("bench: unknown argument `{other}` (expected --quick or --only ilc)"),
         }
     }
     Ok(options)
@@ -213,6 +242,48 @@ pub fn run(ws: &Workspace, options: Options) -> Result<()> {
     let fmu = fmu::build(ws)?;
     let out = ws.target_dir.join("bench");
     std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
+    util::run(&mut ws.cargo(["build", "--release", "-p", "cosim", "--bin", "cosim"]))?;
+    let cosim = ws.release_dir().join("cosim");
+    let cores = std::thread::available_parallelism().map_or(1, usize::from);
+    let mut t = String::new();
+    let _ = writeln!(
+        t,
+        "cargo xtask bench{}{}: {}, {cores} cores (nproc)",
+        if options.quick { " --quick" } else { "" },
+        if options.rows == Rows::Ilc {
+            " --only ilc"
+        } else {
+            ""
+        },
+        cpu_model()
+    );
+    let _ = writeln!(
+        t,
+        "{:<58} {:>13} {:>13} {:>9} {:>8}",
+        "measure", "cosim", "reference", "ratio", "target"
+    );
+    if options.rows == Rows::All {
+        standard_rows(ws, options, &fmu, &cosim, &out, &mut t)?;
+    }
+    ilc_rows(ws, &cosim, &fmu, &out, &mut t)?;
+    print!("{t}");
+    util::write_atomic(&out.join("table.txt"), t.as_bytes())?;
+    eprintln!(
+        "bench: table written to {}",
+        out.join("table.txt").display()
+    );
+    Ok(())
+}
+
+/// Rows 1 to 7 (issue 6), appended to the table `t`.
+fn standard_rows(
+    ws: &Workspace,
+    options: Options,
+    fmu: &Path,
+    cosim: &Path,
+    out: &Path,
+    t: &mut String,
+) -> Result<()> {
     let python = ws.root.join(".venv/bin/python");
     if !python.is_file() {
         bail!(
@@ -264,8 +335,6 @@ pub fn run(ws: &Workspace, options: Options) -> Result<()> {
     }
     util::run(&mut py)?;
 
-    util::run(&mut ws.cargo(["build", "--release", "-p", "cosim", "--bin", "cosim"]))?;
-    let cosim = ws.release_dir().join("cosim");
     let cores = std::thread::available_parallelism().map_or(1, usize::from);
     // Pairs of runs, 1 worker then all: the host's speed drifts within minutes (one run per
     // worker count can read above the core count), but hardly within a pair, so ratio 5 is
@@ -353,20 +422,8 @@ pub fn run(ws: &Workspace, options: Options) -> Result<()> {
         .map(|(a, b)| (a - b).abs() / a.abs().max(1.0))
         .fold(0.0, f64::max);
 
-    let mut t = String::new();
-    let _ = writeln!(
-        t,
-        "cargo xtask bench{}: {}, {cores} cores (nproc)",
-        if options.quick { " --quick" } else { "" },
-        cpu_model()
-    );
-    let _ = writeln!(
-        t,
-        "{:<58} {:>13} {:>13} {:>9} {:>8}",
-        "measure", "cosim", "reference", "ratio", "target"
-    );
     row(
-        &mut t,
+        t,
         "1 ILC trial via FMU / in-process plant (stribeck, 1000 h)",
         format!("{trial_fmu:.3} ms"),
         format!("{trial_lib:.3} ms"),
@@ -381,7 +438,7 @@ pub fn run(ws: &Workspace, options: Options) -> Result<()> {
         criterion_fmu / criterion_lib
     );
     row(
-        &mut t,
+        t,
         "2 one trivial step: set+do_step+get via FMI / Plant::step",
         format!("{step_fmu:.0} ns"),
         format!("{step_lib:.0} ns"),
@@ -398,7 +455,7 @@ pub fn run(ws: &Workspace, options: Options) -> Result<()> {
     );
     let r3 = trial_py / trial_fmu;
     row(
-        &mut t,
+        t,
         "3 ILC trial via FMPy FMU2Slave / via cosim",
         format!("{trial_fmu:.3} ms"),
         format!("{trial_py:.3} ms"),
@@ -423,7 +480,7 @@ pub fn run(ws: &Workspace, options: Options) -> Result<()> {
             let (rust, reference) = (plant("rhs_per_s")?, scipy("rhs_per_s")?);
             let ratio = rust / reference;
             row(
-                &mut t,
+                t,
                 &format!("4 RHS evals/s, 1e-8 in q, {case_label}: {method} / scipy {scipy_method}"),
                 format!("{rust:.0}"),
                 format!("{reference:.0}"),
@@ -449,7 +506,7 @@ pub fn run(ws: &Workspace, options: Options) -> Result<()> {
         );
     }
     row(
-        &mut t,
+        t,
         &format!("5 cosim sweep sets/s, {cores} workers / 1 worker"),
         format!("{:.2}/s", sets / t_all),
         format!("{:.2}/s", sets / t_one),
@@ -473,7 +530,7 @@ pub fn run(ws: &Workspace, options: Options) -> Result<()> {
     );
     let r6 = simulate_py / simulate_cosim;
     row(
-        &mut t,
+        t,
         "6 1 s simulate: fmpy.simulate_fmu / cosim's simulate",
         format!("{simulate_cosim:.3} ms"),
         format!("{simulate_py:.3} ms"),
@@ -488,7 +545,7 @@ pub fn run(ws: &Workspace, options: Options) -> Result<()> {
         last_cosim.len() - 1
     );
     row(
-        &mut t,
+        t,
         "7 the same from the .fmu file: fmpy.simulate_fmu / cosim",
         format!("{file_cosim:.3} ms"),
         format!("{file_py:.3} ms"),
@@ -503,12 +560,181 @@ pub fn run(ws: &Workspace, options: Options) -> Result<()> {
         file_cosim - simulate_cosim,
         file_py - simulate_py
     );
-    print!("{t}");
-    util::write_atomic(&out.join("table.txt"), t.as_bytes())?;
-    eprintln!(
-        "bench: table written to {}",
-        out.join("table.txt").display()
+    Ok(())
+}
+
+/// Trials of row 8: issue 20's `cosim ilc --friction stribeck --trials 1000`.
+const ILC_TRIALS: u64 = 1000;
+/// Timed pairs of row 8 and of row 9, each after one warm-up pair.
+const ILC_PAIRS: usize = 5;
+/// Row 9's Q-filter cut-off in Hz. Without one the paper's law diverges from about trial
+/// 450 on (`cosim/src/master/ilc.rs`), and its trials get slower as the error grows, which
+/// is not what row 9 is after: whether cosim's own cost per trial grows with the trials done.
+const GROWTH_Q_FILTER: &str = "50";
+
+/// One timed `cosim ilc` run: the wall time of the process and its summary.
+struct IlcRun {
+    seconds: f64,
+    rows: Vec<TrialErrors>,
+}
+
+impl IlcRun {
+    /// error_l1 of trial `trial` (1-based; the run has it).
+    fn error_l1(&self, trial: u64) -> f64 {
+        self.rows[trial as usize - 1].error_l1
+    }
+}
+
+/// Runs `cosim ilc --friction stribeck --trials TRIALS` with `extra` arguments into `out`
+/// (emptied first, so each run is a new experiment) and times the process as a user waits
+/// for it: start-up, trials, saving, syncing and plots.
+fn cosim_ilc(cosim: &Path, fmu: &Path, out: &Path, trials: u64, extra: &[&str]) -> Result<IlcRun> {
+    if out.exists() {
+        std::fs::remove_dir_all(out).with_context(|| format!("cannot remove {}", out.display()))?;
+    }
+    let count = trials.to_string();
+    let mut cmd = Command::new(cosim);
+    cmd.args(["ilc", "--friction", "stribeck", "--trials", &count, "--fmu"])
+        .arg(fmu)
+        .args(extra)
+        .arg("--out")
+        .arg(out)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped());
+    let line = util::describe(&cmd);
+    eprintln!("+ {line}");
+    let start = Instant::now();
+    let output = cmd
+        .output()
+        .with_context(|| format!("cannot start `{line}`"))?;
+    let seconds = start.elapsed().as_secs_f64();
+    if !output.status.success() {
+        bail!(
+            "`{line}` failed ({}): {}",
+            output.status,
+            String::from_utf8_lossy(&output.stderr)
+        );
+    }
+    let path = out.join("summary.csv");
+    let text = std::fs::read_to_string(&path)
+        .with_context(|| format!("`{line}` wrote no {}", path.display()))?;
+    let rows = parse_summary(&text, &path)?;
+    if rows.len() as u64 != trials {
+        bail!("{} has {} rows, not {trials}", path.display(), rows.len());
+    }
+    Ok(IlcRun { seconds, rows })
+}
+
+/// Runs the trials of `cosim ilc --friction stribeck --trials TRIALS` in process
+/// (`tests/benches/ilc_batch.rs`); returns their time in seconds and the last trial's
+/// error_l1.
+fn in_process_trials(ws: &Workspace, fmu: &Path, out: &Path, trials: u64) -> Result<(f64, f64)> {
+    let figures = out.join("ilc_batch.txt");
+    if figures.exists() {
+        std::fs::remove_file(&figures)
+            .with_context(|| format!("cannot remove {}", figures.display()))?;
+    }
+    let count = trials.to_string();
+    let bench = ["bench", "-p", "ilcosim-tests", "--bench", "ilc_batch", "--"];
+    let mut cmd = ws.cargo(bench.into_iter().chain(["--trials", &count]));
+    cmd.env("ILCOSIM_FMU", fmu).env("ILCOSIM_BENCH_OUT", out);
+    util::run(&mut cmd)?;
+    let f = Figures::read(&figures)?;
+    Ok((f.get("ilc_batch.seconds")?, f.get("ilc_batch.error_l1")?))
+}
+
+/// The pair ratios as the table's notes list them.
+fn listed(ratios: &[f64]) -> String {
+    ratios
+        .iter()
+        .map(|r| format!("{r:.3}"))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// Rows 8 and 9 (issue 20), appended to the table `t`: what a user of `cosim ilc` waits for,
+/// against the computation alone and against a run of half the trials. Both are taken from
+/// pairs of runs, as ratio 5: the host's speed drifts between minutes, hardly within a pair.
+fn ilc_rows(ws: &Workspace, cosim: &Path, fmu: &Path, out: &Path, t: &mut String) -> Result<()> {
+    let dir = out.join("ilc");
+    let (mut wall, mut inner) = (Vec::new(), Vec::new());
+    for pair in 0..=ILC_PAIRS {
+        let run = cosim_ilc(cosim, fmu, &dir.join("run"), ILC_TRIALS, &[])?;
+        let (seconds, error_l1) = in_process_trials(ws, fmu, out, ILC_TRIALS)?;
+        let last = run.error_l1(ILC_TRIALS);
+        if last.to_bits() != error_l1.to_bits() {
+            bail!(
+                "cosim ilc's trial {ILC_TRIALS} has error_l1 {last:e}, the same trial in \
+                 process {error_l1:e}: not the same computation"
+            );
+        }
+        // The first pair warms up the page cache and the CPU's frequency.
+        if pair > 0 {
+            wall.push(run.seconds);
+            inner.push(seconds);
+        }
+    }
+    let ratios = pair_ratios(&wall, &inner);
+    let r8 = median(ratios.clone());
+    let (wall, inner) = (median(wall), median(inner));
+    let per_trial = |seconds: f64| seconds * 1e3 / ILC_TRIALS as f64;
+    row(
+        t,
+        "8 cosim ilc, 1000 trials: wall time / trials in process",
+        format!("{wall:.3} s"),
+        format!("{inner:.3} s"),
+        r8,
+        "<= 1.3",
+        verdict(r8, 1.3, true),
     );
+    let _ = writeln!(
+        t,
+        "  medians of {ILC_PAIRS} pairs (a cosim ilc process, then the same trials in \
+         process, tests/benches/ilc_batch.rs), ratio = median of the pair ratios ({}); \
+         {:.3} / {:.3} ms per trial; the last trial's error_l1 agrees bit for bit",
+        listed(&ratios),
+        per_trial(wall),
+        per_trial(inner)
+    );
+
+    let filter = ["--q-filter", GROWTH_Q_FILTER];
+    let (mut short, mut long) = (Vec::new(), Vec::new());
+    let mut errors = (0.0, 0.0);
+    for pair in 0..=ILC_PAIRS {
+        let a = cosim_ilc(cosim, fmu, &dir.join("short"), ILC_TRIALS, &filter)?;
+        let b = cosim_ilc(cosim, fmu, &dir.join("long"), 2 * ILC_TRIALS, &filter)?;
+        if a.error_l1(ILC_TRIALS).to_bits() != b.error_l1(ILC_TRIALS).to_bits() {
+            bail!("cosim ilc gave trial {ILC_TRIALS} two error_l1 in runs of 1000 and 2000 trials");
+        }
+        errors = (b.error_l1(ILC_TRIALS), b.error_l1(2 * ILC_TRIALS));
+        if pair > 0 {
+            short.push(a.seconds);
+            long.push(b.seconds);
+        }
+    }
+    let ratios = pair_ratios(&long, &short);
+    let r9 = median(ratios.clone());
+    let (short, long) = (median(short), median(long));
+    row(
+        t,
+        &format!("9 cosim ilc --q-filter {GROWTH_Q_FILTER}: 2000 / 1000 trials, wall time"),
+        format!("{long:.3} s"),
+        format!("{short:.3} s"),
+        r9,
+        "<= 2.1",
+        verdict(r9, 2.1, true),
+    );
+    let _ = writeln!(
+        t,
+        "  medians of {ILC_PAIRS} pairs (1000 trials, then 2000), ratio = median of the pair \
+         ratios ({}); error_l1 {:.3e} at trial 1000, {:.3e} at trial 2000",
+        listed(&ratios),
+        errors.0,
+        errors.1
+    );
+    // Rows 10 and 11 (issue 20) go here, with the norm-optimal law that another branch
+    // builds: its model build and update on 1 and on all workers (in pairs, as row 5), and
+    // the isolated FMU's cost per step.
     Ok(())
 }
 
@@ -519,10 +745,21 @@ mod tests {
 
     #[test]
     fn options_parse() {
-        assert_eq!(parse(&[]).unwrap(), Options { quick: false });
-        assert_eq!(parse(&["--quick".into()]).unwrap(), Options { quick: true });
+        assert_eq!(parse(&[]).unwrap(), Options::default());
+        let quick = Options {
+            quick: true,
+            rows: Rows::All,
+        };
+        assert_eq!(parse(&["--quick".into()]).unwrap(), quick);
+        let ilc = parse(&["--only".into(), "ilc".into()]).unwrap();
+        assert_eq!(ilc.rows, Rows::Ilc);
         let err = parse(&["--fast".into()]).unwrap_err().to_string();
         assert!(err.contains("unknown argument `--fast`"), "{err}");
+        for rest in [&["--only"][..], &["--only", "sweep"]] {
+            let rest: Vec<String> = rest.iter().map(|s| s.to_string()).collect();
+            let err = parse(&rest).unwrap_err().to_string();
+            assert!(err.contains("--only takes `ilc`"), "{err}");
+        }
     }
 
     #[test]

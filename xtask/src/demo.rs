@@ -56,15 +56,18 @@ pub fn run(ws: &Workspace, options: Options) -> Result<()> {
 
 /// One line of `summary.csv`.
 #[derive(Clone, Copy, Debug, PartialEq)]
-struct TrialErrors {
-    trial: u32,
-    error_l1: f64,
-    error_max: f64,
+pub struct TrialErrors {
+    /// The trial.
+    pub trial: u32,
+    /// Its error_l1.
+    pub error_l1: f64,
+    /// Its error_max.
+    pub error_max: f64,
 }
 
 /// Reads `trial`, `error_l1` and `error_max` from a `summary.csv` (columns located by
 /// header name); errors name the file, the line and the column.
-fn parse_summary(text: &str, file: &Path) -> Result<Vec<TrialErrors>> {
+pub fn parse_summary(text: &str, file: &Path) -> Result<Vec<TrialErrors>> {
     let mut lines = text
         .lines()
         .enumerate()

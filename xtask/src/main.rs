@@ -28,8 +28,10 @@ commands:
   demo [--trials N]
                    build the FMU and cosim, run ILC for the paper's two friction cases into
                    results/ and print the errors of trials 1, 10, 50, 100 (N defaults to 100)
-  bench [--quick]  benchmarks (criterion, FMPy, scipy, cosim sweep) and one table of the
-                   performance ratios of docs/performance.md; --quick runs in under a minute
+  bench [--quick] [--only ilc]
+                   benchmarks (criterion, FMPy, scipy, cosim sweep, cosim ilc) and one table
+                   of the performance ratios of docs/performance.md; --quick runs in under a
+                   minute; --only ilc runs only the rows of cosim ilc (8 and 9)
   fuzz [--seconds S] [--runs N] [--target NAME]
                    run the cargo-fuzz targets of fuzz/ for S seconds each (default 60)
                    or N executions each, installing cargo-fuzz if missing; the targets:

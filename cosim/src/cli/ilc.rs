@@ -5,11 +5,14 @@
 //! `--trials N` is the total number of trials of the experiment: a run resumed from a
 //! memory of m trials runs trials m + 1..=N, numbering them on and appending to
 //! `summary.csv`. The memory is always saved to `DIR/memory.json` (also when it was loaded
-//! from elsewhere). The first signal stops the run after the trial in progress has been
-//! saved; a second one exits at once (all files are replaced atomically, so nothing is left
-//! half-written).
+//! from elsewhere). Every completed trial is saved at once to the page cache, and synced to
+//! the disk at least every `--sync-interval` seconds and at the end (see
+//! `cosim::output::results`). The first signal stops the run after the trial in progress has
+//! been saved, and syncs; a second one exits at once (files are replaced atomically or
+//! appended with one write, so nothing is left half-written, and what the last sync did not
+//! cover is in the page cache).
 
-use super::values::{at_least_one, law_param, positive};
+use super::values::{at_least_one, law_param, non_negative, positive};
 use anyhow::Context;
 use clap::Args;
 use controller::{CsvTrajectory, IlcSettings, PaperTrajectory, Trajectory, TrialMemory};
@@ -25,6 +28,7 @@ use std::collections::BTreeMap;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
+use std::time::{Duration, Instant};
 
 /// Arguments of `cosim ilc`.
 #[derive(Debug, Args)]
@@ -74,6 +78,13 @@ pub struct IlcArgs {
     /// inputs.png
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
+    /// Seconds between the syncs of the results to the disk (fsync of the trial files and
+    /// summary.csv, then memory.checkpoint.json), and at the end: a crash of the operating
+    /// system or a power loss costs at most the trials of one interval, which a resume runs
+    /// again. Each trial is saved to the page cache as soon as it completes, so a killed
+    /// cosim loses none. 0 syncs after every trial.
+    #[arg(long, value_name = "SECONDS", default_value = "1", value_parser = non_negative)]
+    sync_interval: f64,
     /// After the run, write an IlcController FMU (atomically) that replays the feedforward
     /// the LAST trial of this run ran with (the memory before that trial's learning update,
     /// also after a stop by signal), with the run's gains and step as its start values: in
@@ -103,7 +114,7 @@ fn progress(trials: u64, done: u64) -> ProgressBar {
     };
     let bar = ProgressBar::with_draw_target(Some(trials), target);
     let style = ProgressStyle::with_template(
-        "{prefix} [{bar:30}] trial {pos}/{len}  {msg}  ({elapsed}, eta {eta})",
+        "{prefix} [{bar:30}] trial {pos}/{len} at {per_sec:0}  {msg}  ({elapsed}, eta {eta})",
     )
     .expect("the progress template is valid")
     .progress_chars("=> ");
@@ -146,7 +157,17 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
         step: args.step,
         restart: args.restart,
     };
-    let memory = args.memory.as_deref().map(TrialMemory::load).transpose()?;
+    let dir = args
+        .out
+        .clone()
+        .unwrap_or_else(|| Path::new("results").join(args.friction.name()));
+    let (memory, resume) = match &args.memory {
+        Some(path) => {
+            let (memory, point) = ResultsDir::resume_point(&dir, n, path)?;
+            (Some(memory), Some(point))
+        }
+        None => (None, None),
+    };
     let export = args
         .export_controller
         .as_deref()
@@ -161,18 +182,20 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
         .transpose()?;
     let fmu =
         Fmu::open(&args.fmu).with_context(|| format!("cannot open FMU {}", args.fmu.display()))?;
-    let dir = args
-        .out
-        .clone()
-        .unwrap_or_else(|| Path::new("results").join(args.friction.name()));
-    let resumed = memory.as_ref().map(|m| m.trials());
+    let resumed = memory.as_ref().map(TrialMemory::trials);
     let experiment = arm_experiment_with_law(&fmu, "plant", trajectory, &config, law, memory);
     let mut experiment = experiment
         .with_context(|| format!("cannot set up the ILC experiment on {}", args.fmu.display()))?;
-    let mut results = match resumed {
-        Some(m) => ResultsDir::resume(&dir, n, m)?,
+    if let Some(note) = resume.as_ref().and_then(|p| p.recovered()) {
+        eprintln!("{note}");
+    }
+    let results = match resume {
+        Some(point) => ResultsDir::resume(&dir, point)?,
         None => ResultsDir::create(&dir, n)?,
     };
+    // An interval too long for a Duration never comes: sync only at the end.
+    let interval = Duration::try_from_secs_f64(args.sync_interval).unwrap_or(Duration::MAX);
+    let mut results = results.sync_interval(interval);
     let done = experiment.controller().memory().trials();
     if let Some(m) = resumed {
         eprintln!("resuming after trial {m}");
@@ -180,7 +203,8 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
     let stop = super::signals::stop_flag();
     let bar = progress(args.trials, done.min(args.trials));
     let last = args.trials;
-    let summary = experiment.run(last, &stop, |outcome: &TrialOutcome<'_>| {
+    let started = Instant::now();
+    let run = experiment.run(last, &stop, |outcome: &TrialOutcome<'_>| {
         let row = SummaryRow {
             trial: outcome.trial,
             error_l1: outcome.metrics.error_l1,
@@ -193,7 +217,20 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
         bar.set_position(outcome.trial);
         bar.set_message(format!("error_l1 {:.3e}", outcome.metrics.error_l1));
         Ok::<(), cosim::output::ResultsError>(())
-    })?;
+    });
+    // The trials completed so far are synced however the run ended.
+    let finished = results.finish();
+    let elapsed = started.elapsed();
+    let summary = match (run, finished) {
+        (Ok(summary), Ok(())) => summary,
+        (Ok(_), Err(e)) => return Err(e.into()),
+        (Err(e), finished) => {
+            if let Err(also) = finished {
+                log::error!("{also}");
+            }
+            return Err(e.into());
+        }
+    };
     bar.finish_and_clear();
     for problem in results.write_plots(&format!("{} friction", args.friction)) {
         log::warn!("{problem}");
@@ -215,6 +252,7 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
             export.target().display()
         );
     }
+    eprintln!("{}", timing(summary.completed, elapsed));
     if summary.stopped {
         eprintln!(
             "stopped after trial {}; resume with --memory {}",
@@ -252,6 +290,20 @@ fn print_summary(rows: &[SummaryRow], dir: &Path) {
     println!("results in {}", dir.display());
 }
 
+/// The closing line: how many trials this run completed, in how long (the trials with
+/// their saving and syncing), and the time per trial.
+fn timing(trials: u64, elapsed: Duration) -> String {
+    let seconds = elapsed.as_secs_f64();
+    match trials {
+        0 => "ilc: ran no trials".to_owned(),
+        1 => format!("ilc: ran 1 trial in {:.1} ms", seconds * 1e3),
+        n => format!(
+            "ilc: ran {n} trials in {seconds:.3} s ({:.3} ms per trial)",
+            seconds * 1e3 / n as f64
+        ),
+    }
+}
+
 /// `ratio` = error_l1(last) / error_l1(1) as a reader takes it in: `1/N` for a reduction
 /// (N whole from 10 on), `grew ×R` when the error grew.
 fn ratio_in_words(ratio: f64) -> String {
@@ -278,5 +330,22 @@ mod tests {
         assert_eq!(super::ratio_in_words(1.0), "grew ×1.000");
         assert_eq!(super::ratio_in_words(3.233), "grew ×3.233");
         assert_eq!(super::ratio_in_words(0.0), "0");
+    }
+
+    #[test]
+    fn the_timing_line_gives_trials_time_and_time_per_trial() {
+        use std::time::Duration;
+        assert_eq!(
+            super::timing(0, Duration::from_secs(2)),
+            "ilc: ran no trials"
+        );
+        assert_eq!(
+            super::timing(1, Duration::from_micros(812_345)),
+            "ilc: ran 1 trial in 812.3 ms"
+        );
+        assert_eq!(
+            super::timing(1000, Duration::from_millis(934)),
+            "ilc: ran 1000 trials in 0.934 s (0.934 ms per trial)"
+        );
     }
 }

@@ -11,6 +11,16 @@ pub fn positive(text: &str) -> Result<f64, String> {
     }
 }
 
+/// A finite number ≥ 0 (intervals).
+pub fn non_negative(text: &str) -> Result<f64, String> {
+    let v = finite(text)?;
+    if v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(format!("`{text}` must not be negative"))
+    }
+}
+
 /// A finite number.
 pub fn finite(text: &str) -> Result<f64, String> {
     let v: f64 = text
@@ -62,6 +72,11 @@ mod tests {
             assert!(err.contains(&format!("`{bad}`")), "{err}");
         }
         assert_eq!(finite("-2.5"), Ok(-2.5));
+        assert_eq!(non_negative("0"), Ok(0.0));
+        assert!(non_negative("-1e-9")
+            .unwrap_err()
+            .contains("must not be negative"));
+        assert!(non_negative("inf").is_err() && non_negative("NaN").is_err());
         assert_eq!(at_least_one("400"), Ok(400));
         assert!(at_least_one("0").is_err() && at_least_one("-1").is_err());
         assert_eq!(

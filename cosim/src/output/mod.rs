@@ -1,5 +1,6 @@
 //! Result writers: CSV files (written atomically) and PNG plots.
 
+pub mod memory_slots;
 pub mod number;
 pub mod plots;
 pub mod result_csv;
@@ -8,6 +9,6 @@ pub mod summary;
 pub mod trial_csv;
 
 pub use result_csv::{write_result_csv, FMPY_SIGNIFICANT_DIGITS};
-pub use results::{is_sampled_trial, ResultsDir, ResultsError};
+pub use results::{is_sampled_trial, ResultsDir, ResultsError, ResumePoint, DEFAULT_SYNC_INTERVAL};
 pub use summary::SummaryRow;
 pub use trial_csv::Measured;
