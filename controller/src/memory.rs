@@ -1,7 +1,7 @@
 //! [`TrialMemory`]: the learned feedforward torque per joint on the communication grid, with
 //! its trial count and the settings that produced it, saved and loaded as JSON atomically.
 
-use crate::atomic::{write_atomically_with, Flush};
+use crate::atomic::write_atomically;
 use crate::error::{ControllerError, Result};
 use crate::grid::GRID_TOLERANCE;
 use crate::record::TrialRecord;
@@ -194,13 +194,8 @@ impl TrialMemory {
     /// Saves the memory as JSON at `path`, atomically (temporary file in the same
     /// directory, fsync, rename). Errors if a value is not finite.
     pub fn save(&self, path: &Path) -> Result<()> {
-        self.save_with(path, Flush::Disk)
-    }
-
-    /// [`TrialMemory::save`], waiting for the disk or only for the page cache ([`Flush`]).
-    pub fn save_with(&self, path: &Path, flush: Flush) -> Result<()> {
         self.validate()?;
-        write_atomically_with(path, flush, |out: &mut dyn Write| {
+        write_atomically(path, |out: &mut dyn Write| {
             serde_json::to_writer_pretty(&mut *out, self)?;
             out.write_all(b"\n")
         })

@@ -2,17 +2,17 @@
 //! `cosim/src/output/results.rs` and `docs/reliability.md`, section 3):
 //!
 //! - SIGKILL at pseudo-random instants of runs that sync after every trial
-//!   (`--sync-interval 0`), so that kills also land inside the fsyncs and the checkpoint's
-//!   write: after every kill the directory is consistent, the resumed run starts from the
-//!   memory the killed one saved last (a completed trial is never run again), and the end is
-//!   the uninterrupted run's result; SIGINT ends with everything synced and no checkpoint.
+//!   (`--sync-interval 0`), so that kills also land inside the fsyncs and the durable write
+//!   of memory.json: after every kill the directory is consistent, the resumed run starts
+//!   after the trial the killed one saved last (a completed trial is never run again), and
+//!   the end is the uninterrupted run's result; SIGINT ends with everything synced.
 //! - A crash of the operating system, emulated: a real one cannot be caused in a test, so the
-//!   test kills a run and then damages what the last checkpoint did not sync, the ways a
-//!   crash can leave it (memory.json missing, empty or old; summary.csv cut inside a row and
-//!   padded with zeros; trial files emptied). The resume falls back on the checkpoint when it
-//!   must, reruns the trials after it and ends with the uninterrupted run's files byte for
-//!   byte. Without a checkpoint (a crash in the first second) it refuses, saying to start
-//!   afresh, and a fresh run into the same directory then gives the same result.
+//!   test kills a run whose only checkpoint is its first trial and then damages what that
+//!   checkpoint did not sync, the ways a crash can leave it (memory.slots missing, zeroed or
+//!   half zeroed; summary.csv cut inside the rows after the checkpoint and padded with zeros;
+//!   trial files emptied). The resume takes the slots only when the directory holds their
+//!   trials, reruns the trials after the memory it takes and ends with the uninterrupted
+//!   run's files byte for byte.
 //!
 //! Need the plant FMU (`ILCOSIM_FMU`); skipped with a printed reason without it.
 
@@ -103,9 +103,9 @@ fn sigkills_inside_the_syncs_never_cost_a_completed_trial() {
             break;
         }
         let left = check_consistent(&killed, kill);
-        // Every trial is a checkpoint: the last one is the memory's or the one before.
-        if let Some(c) = left.checkpoint {
-            assert!(c + 1 >= left.completed, "kill {kill}: {left:?}");
+        // Every trial is a checkpoint: memory.json is at the last trial or the one before.
+        if let Some(saved) = left.saved {
+            assert!(saved + 1 >= left.completed, "kill {kill}: {left:?}");
         }
         assert!(
             progress
@@ -146,56 +146,65 @@ fn sigkills_inside_the_syncs_never_cost_a_completed_trial() {
     assert_eq!(out.status.code(), Some(130), "{stderr}");
     let left = check_consistent(&killed, 16);
     assert_eq!(
-        (left.rows, left.checkpoint),
-        (left.completed, None),
+        (left.rows, left.saved),
+        (left.completed, Some(left.completed)),
         "{stderr}"
     );
+    assert!(!killed.join("memory.slots").exists(), "{stderr}");
     let stopped = format!("stopped after trial {}", left.completed);
     assert!(stderr.contains(&stopped), "{stderr}");
 }
 
 /// What a crash of the operating system may do to what the last checkpoint did not sync.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Damage {
-    /// memory.json's rename reached the disk, its content did not.
-    MemoryEmpty,
-    /// Its creation never reached the disk.
-    MemoryMissing,
-    /// Its last renames never did: it holds the checkpoint's memory.
-    MemoryOld,
+    /// memory.slots's creation never reached the disk.
+    SlotsMissing,
+    /// Its size did, its content did not.
+    SlotsZeros,
+    /// Only one slot's content did.
+    SlotsHalf,
     /// summary.csv cut inside the rows after the checkpoint, the rest zeros.
     SummaryCut,
     /// The trial files after the checkpoint were renamed but their content was lost.
     TrialsEmpty,
-    /// All of it.
+    /// All but the slots' loss.
     Everything,
 }
 
 impl Damage {
-    /// Applies the damage to `dir`, whose checkpoint is at trial `checkpoint`.
-    fn apply(self, dir: &Path, checkpoint: u64, random: &mut Lcg) {
+    /// Applies the damage to `dir`, whose checkpoint is at trial `checkpoint` and whose
+    /// slots are at trial `latest`.
+    fn apply(self, dir: &Path, checkpoint: u64, latest: u64, random: &mut Lcg) {
         use Damage::*;
-        let memory = dir.join("memory.json");
-        if matches!(self, MemoryEmpty | Everything) {
-            std::fs::write(&memory, "").unwrap();
-        }
-        if matches!(self, MemoryMissing) {
-            std::fs::remove_file(&memory).unwrap();
-        }
-        if matches!(self, MemoryOld) {
-            std::fs::copy(dir.join("memory.checkpoint.json"), &memory).unwrap();
+        let slots = dir.join("memory.slots");
+        let len = std::fs::metadata(&slots).unwrap().len() as usize;
+        match self {
+            SlotsMissing => std::fs::remove_file(&slots).unwrap(),
+            SlotsZeros => std::fs::write(&slots, vec![0; len]).unwrap(),
+            SlotsHalf => {
+                let mut bytes = std::fs::read(&slots).unwrap();
+                let half = len / 2;
+                // The slot of the latest trial is lost, the other one (a trial older) kept.
+                let lost = if latest % 2 == 0 { 0..half } else { half..len };
+                bytes[lost].fill(0);
+                std::fs::write(&slots, bytes).unwrap();
+            }
+            _ => {}
         }
         if matches!(self, SummaryCut | Everything) {
             let path = dir.join("summary.csv");
             let mut bytes = std::fs::read(&path).unwrap();
-            // The synced part: the header and the checkpoint's rows.
-            let synced = bytes
+            // Line ends: the header's, then each row's.
+            let ends: Vec<usize> = bytes
                 .iter()
                 .enumerate()
                 .filter(|(_, &b)| b == b'\n')
-                .nth(checkpoint as usize)
-                .map_or(0, |(i, _)| i + 1);
-            let cut = synced + random.below((bytes.len() - synced) as u64 + 1) as usize;
+                .map(|(i, _)| i + 1)
+                .collect();
+            // Inside the rows after the checkpoint, before the end of the latest one.
+            let (from, to) = (ends[checkpoint as usize], ends[latest as usize]);
+            let cut = from + random.below((to - from) as u64) as usize;
             let zeros = random.below(64) as usize;
             bytes.truncate(cut);
             bytes.resize(cut + zeros, 0);
@@ -221,62 +230,38 @@ fn a_crash_of_the_os_costs_at_most_the_trials_after_the_checkpoint() {
     let dir = tempfile::tempdir().unwrap();
     let whole = dir.path().join("whole");
     succeeded(&output(ilc(&fmu, &whole, TRIALS, &[])));
-    // Checkpoints every 2 ms: some before the kill, and often trials after the last.
-    let often = ["--sync-interval", "0.002"];
+    // The first trial is the only checkpoint before the kill.
+    let never = ["--sync-interval", "1000"];
     let mut random = Lcg(0x0bad_5eed_1234_5678);
     use Damage::*;
     let damages = [
-        MemoryEmpty,
-        MemoryMissing,
-        MemoryOld,
+        SlotsMissing,
+        SlotsZeros,
+        SlotsHalf,
         SummaryCut,
         TrialsEmpty,
         Everything,
     ];
-    let mut emulated = 0;
     for (case, damage) in damages.into_iter().enumerate() {
         let out = dir.path().join(format!("crash{case}"));
         let at = 6 + random.below(TRIALS - 8);
         assert!(
-            kill_at_rows(ilc(&fmu, &out, TRIALS, &often), &out, at),
+            kill_at_rows(ilc(&fmu, &out, TRIALS, &never), &out, at),
             "{damage:?}"
         );
         let left = check_consistent(&out, case);
-        let Some(checkpoint) = left.checkpoint else {
-            // The machine was too slow for a checkpoint in time: nothing to emulate.
-            println!("{damage:?}: no checkpoint after {left:?}, skipped");
-            continue;
-        };
-        damage.apply(&out, checkpoint, &mut random);
-        emulated += 1;
-        let resumed = output(ilc(&fmu, &out, TRIALS, &often));
-        let stderr = succeeded(&resumed);
-        let fell_back = stderr.contains(&format!("(trial {checkpoint}) instead"));
-        if matches!(damage, MemoryEmpty | MemoryMissing | Everything) {
-            assert!(fell_back, "{damage:?} at {left:?}: {stderr}");
+        assert_eq!(left.saved, Some(1), "{damage:?}: {left:?}");
+        damage.apply(&out, 1, left.completed, &mut random);
+        let stderr = succeeded(&output(ilc(&fmu, &out, TRIALS, &never)));
+        let resumed_at = |m: u64| stderr.contains(&format!("resuming after trial {m}\n"));
+        let fell_back = stderr.contains("cannot be trusted");
+        match damage {
+            SlotsMissing | SlotsZeros => assert!(resumed_at(1) && !fell_back, "{stderr}"),
+            SlotsHalf => assert!(resumed_at(left.completed - 1) && !fell_back, "{stderr}"),
+            SummaryCut | TrialsEmpty | Everything => {
+                assert!(resumed_at(1) && fell_back, "{damage:?}: {stderr}")
+            }
         }
-        println!("{damage:?} at {left:?}: resumed from the checkpoint: {fell_back}");
         assert_same_results(&whole, &out, &format!("{damage:?} at {left:?}"));
     }
-
-    assert!(
-        emulated >= 4,
-        "only {emulated} crashes came after a checkpoint"
-    );
-
-    // A crash before the first checkpoint: no memory to trust, so the resume refuses and says
-    // what to do; a fresh run into the directory replaces what is there.
-    let out = dir.path().join("early");
-    let never = ["--sync-interval", "1000"];
-    assert!(kill_at_rows(ilc(&fmu, &out, TRIALS, &never), &out, 2));
-    assert!(!out.join("memory.checkpoint.json").exists());
-    std::fs::write(out.join("memory.json"), "").unwrap();
-    let refused = output(ilc(&fmu, &out, TRIALS, &[]));
-    let stderr = String::from_utf8_lossy(&refused.stderr);
-    assert_eq!(refused.status.code(), Some(1), "{stderr}");
-    assert!(stderr.contains("memory.json is not valid"), "{stderr}");
-    assert!(stderr.contains("afresh without --memory"), "{stderr}");
-    std::fs::remove_file(out.join("memory.json")).unwrap();
-    succeeded(&output(ilc(&fmu, &out, TRIALS, &[])));
-    assert_same_results(&whole, &out, "a fresh run after an early crash");
 }

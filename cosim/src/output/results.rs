@@ -145,6 +145,10 @@ pub struct ResumePoint {
     rows: Vec<SummaryRow>,
     summary_len: Option<u64>,
     recovered: Option<String>,
+    /// The memory when the slots moved it on past `memory.json`, which must then be saved.
+    ahead: Option<TrialMemory>,
+    /// Whether the directory has a `memory.slots` to remove at the end.
+    slots: bool,
 }
 
 impl ResumePoint {
@@ -221,6 +225,7 @@ impl ResultsDir {
         };
         fit(scan.as_ref(), &summary_path, &base, own).map_err(unresumable)?;
         let slots = dir.join(SLOTS);
+        let saved = base.trials();
         let latest = own
             .then(|| read_latest(&slots, &base))
             .flatten()
@@ -248,6 +253,8 @@ impl ResultsDir {
         };
         let kept = memory.trials() as usize;
         let point = ResumePoint {
+            ahead: (memory.trials() > saved).then(|| memory.clone()),
+            slots: own && slots.exists(),
             n_joints,
             rows: scan
                 .as_ref()
@@ -260,10 +267,14 @@ impl ResultsDir {
 
     /// Opens `dir` to continue an experiment from `point` ([`ResultsDir::resume_point`]).
     /// The summary is cut after the memory's last trial when the first new row is appended.
+    /// A memory the slots moved on is saved to `memory.json` by the next checkpoint, at the
+    /// latest by [`ResultsDir::finish`], which also removes the slots (trials or not).
     pub fn resume(dir: &Path, point: ResumePoint) -> Result<Self, ResultsError> {
         Ok(Self {
             rows: point.rows,
             summary_len: point.summary_len,
+            unsynced: point.ahead,
+            unfinished: point.slots,
             ..Self::open(dir, point.n_joints)?
         })
     }
@@ -830,6 +841,20 @@ mod tests {
             assert_eq!((m.trials(), point.recovered()), (5, None), "{case}");
             assert!(!dir.path().join(SLOTS).exists());
         }
+    }
+
+    #[test]
+    fn a_resume_the_slots_moved_on_saves_the_memory_even_without_a_trial() {
+        let dir = crashed(5, 2, Some(5));
+        let (m, point) = resume(dir.path()).unwrap();
+        assert_eq!(m.trials(), 5);
+        let mut results = ResultsDir::resume(dir.path(), point).unwrap();
+        results.finish().unwrap();
+        assert_eq!(
+            TrialMemory::load(&results.memory_path()).unwrap(),
+            memory(5)
+        );
+        assert!(!results.slots_path().exists());
     }
 
     #[test]

@@ -7,6 +7,7 @@
 #![allow(dead_code)]
 
 use controller::TrialMemory;
+use cosim::output::ResultsDir;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
@@ -25,8 +26,7 @@ pub fn fmu() -> Option<PathBuf> {
 }
 
 /// `cosim ilc --friction stribeck --trials TRIALS` with `extra` arguments into `out`,
-/// resuming from `out/memory.json` when the directory has a memory (or its checkpoint); no
-/// output. A SIGKILLed run cannot remove the FMU it unpacked: those copies go to the test's
+/// resuming from `out/memory.json` when the directory has one; no output. A SIGKILLed run cannot remove the FMU it unpacked: those copies go to the test's
 /// own directory (the parent of `out`) instead of the system's temporary one.
 pub fn ilc(fmu: &Path, out: &Path, trials: u64, extra: &[&str]) -> Command {
     let tmp = out.parent().expect("out is inside the test directory");
@@ -42,7 +42,7 @@ pub fn ilc(fmu: &Path, out: &Path, trials: u64, extra: &[&str]) -> Command {
         .stdout(Stdio::null())
         .stderr(Stdio::null());
     let memory = out.join("memory.json");
-    if memory.exists() || out.join("memory.checkpoint.json").exists() {
+    if memory.exists() {
         cmd.arg("--memory").arg(memory);
     }
     cmd
@@ -53,16 +53,17 @@ pub fn ilc(fmu: &Path, out: &Path, trials: u64, extra: &[&str]) -> Command {
 pub struct Left {
     /// Whole rows of `summary.csv`.
     pub rows: u64,
-    /// Trials in `memory.json`: the completed trials.
+    /// Trials of the memory a resume continues from: the completed trials.
     pub completed: u64,
-    /// Trials in `memory.checkpoint.json`, if there is one.
-    pub checkpoint: Option<u64>,
+    /// Trials in `memory.json` (the last checkpoint), if there is one.
+    pub saved: Option<u64>,
 }
 
 /// Checks the directory left by a kill, which keeps the page cache (see
 /// `cosim/src/output/results.rs`): `summary.csv` has whole rows 1..r (and at most the start
-/// of row m + 1 after them), `memory.json` loads with r or r − 1 trials (it is written after
-/// the row), a checkpoint loads with at most as many, and every trial file is complete.
+/// of row m + 1 after them), the memory a resume takes has m = r or r − 1 trials (it is
+/// written after the row) and is taken without doubt (`memory.slots` moves `memory.json` on),
+/// `memory.json` has at most m trials, and every trial file is complete.
 pub fn check_consistent(dir: &Path, kill: usize) -> Left {
     // A row is appended with one write; a kill can cut it only when that write crosses a
     // page of the file at the instant of the kill, and then it is the last line.
@@ -94,29 +95,30 @@ pub fn check_consistent(dir: &Path, kill: usize) -> Left {
         }
         Err(_) => 0,
     };
-    let load = |name: &str| {
-        let path = dir.join(name);
-        path.exists().then(|| {
-            TrialMemory::load(&path)
-                .unwrap_or_else(|e| panic!("kill {kill}: {name} does not load: {e}"))
-                .trials()
-        })
-    };
-    let completed = match load("memory.json") {
-        Some(trials) => {
-            assert!(
-                trials == rows || trials + 1 == rows,
-                "kill {kill}: memory has {trials} trials, summary {rows} rows"
-            );
-            trials
-        }
-        None => {
-            assert!(
-                rows <= 1,
-                "kill {kill}: {rows} summary rows without a memory"
-            );
-            0
-        }
+    let memory = dir.join("memory.json");
+    let (completed, saved) = if memory.exists() {
+        let saved = TrialMemory::load(&memory)
+            .unwrap_or_else(|e| panic!("kill {kill}: memory.json does not load: {e}"))
+            .trials();
+        let (resumed, point) = ResultsDir::resume_point(dir, 2, &memory)
+            .unwrap_or_else(|e| panic!("kill {kill}: no resume: {e}"));
+        assert_eq!(point.recovered(), None, "kill {kill}");
+        let trials = resumed.trials();
+        assert!(
+            trials == rows || trials + 1 == rows,
+            "kill {kill}: memory has {trials} trials, summary {rows} rows"
+        );
+        assert!(
+            saved <= trials,
+            "kill {kill}: memory.json at {saved}, resume at {trials}"
+        );
+        (trials, Some(saved))
+    } else {
+        assert!(
+            rows <= 1,
+            "kill {kill}: {rows} summary rows without a memory"
+        );
+        (0, None)
     };
     if let Some(cut) = cut {
         let next = format!("{},", completed + 1);
@@ -127,11 +129,6 @@ pub fn check_consistent(dir: &Path, kill: usize) -> Left {
              memory's {completed}: {cut:?}"
         );
     }
-    let checkpoint = load("memory.checkpoint.json");
-    assert!(
-        checkpoint.is_none_or(|c| c <= completed),
-        "kill {kill}: checkpoint {checkpoint:?} after the memory's {completed} trials"
-    );
     if let Ok(entries) = std::fs::read_dir(dir.join("trials")) {
         for entry in entries {
             let path = entry.unwrap().path();
@@ -149,7 +146,7 @@ pub fn check_consistent(dir: &Path, kill: usize) -> Left {
     Left {
         rows,
         completed,
-        checkpoint,
+        saved,
     }
 }
 
@@ -175,7 +172,7 @@ pub fn sorted_entries(dir: &Path) -> Vec<String> {
 }
 
 /// Asserts that `killed` ended as the uninterrupted run `whole`: the same summary, memory
-/// and trial files byte for byte, no checkpoint and no temporary file; `what` names the
+/// and trial files byte for byte, no `memory.slots` and no temporary file; `what` names the
 /// history in messages.
 pub fn assert_same_results(whole: &Path, killed: &Path, what: &str) {
     assert_eq!(
@@ -184,8 +181,8 @@ pub fn assert_same_results(whole: &Path, killed: &Path, what: &str) {
         "unfinished atomic writes were left behind ({what})"
     );
     assert!(
-        !killed.join("memory.checkpoint.json").exists(),
-        "a finished run kept its checkpoint ({what})"
+        !killed.join("memory.slots").exists(),
+        "a finished run kept memory.slots ({what})"
     );
     for name in ["summary.csv", "memory.json"] {
         assert!(
