@@ -6,8 +6,8 @@
 //! memory of m trials runs trials m + 1..=N, numbering them on and appending to
 //! `summary.csv`. The memory is always saved to `DIR/memory.json` (also when it was loaded
 //! from elsewhere). Every completed trial is saved at once to the page cache, and synced to
-//! the disk at least every `--sync-interval` seconds and at the end (see
-//! `cosim::output::results`). The first signal stops the run after the trial in progress has
+//! the disk after the first trial, then at most every `--sync-interval` seconds, and at the
+//! end (see `cosim::output::results`). The first signal stops the run after the trial in progress has
 //! been saved, and syncs; a second one exits at once (files are replaced atomically or
 //! appended with one write, so nothing is left half-written, and what the last sync did not
 //! cover is in the page cache).
@@ -73,16 +73,18 @@ pub struct IlcArgs {
           value_parser = |s: &str| s.parse::<Restart>())]
     restart: Restart,
     /// Results directory (default: results/<friction>): summary.csv (a row per trial),
-    /// memory.json (the trial memory), trials/trial_NNNN.csv (the samples of trials 1, 2, 5,
-    /// 10, 20, 50, 100, ... and of the last) and the plots error_vs_trial.png, errors.png and
-    /// inputs.png
+    /// memory.json (the trial memory; while the run lasts, the one of the last sync, and
+    /// memory.slots the one of each trial), trials/trial_NNNN.csv (the samples of trials 1,
+    /// 2, 5, 10, 20, 50, 100, ... and of the last) and the plots error_vs_trial.png,
+    /// errors.png and inputs.png
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
     /// Seconds between the syncs of the results to the disk (fsync of the trial files and
-    /// summary.csv, then memory.checkpoint.json), and at the end: a crash of the operating
-    /// system or a power loss costs at most the trials of one interval, which a resume runs
-    /// again. Each trial is saved to the page cache as soon as it completes, so a killed
-    /// cosim loses none. 0 syncs after every trial.
+    /// summary.csv, then memory.json written durably), which also come after the first trial
+    /// and at the end: a crash of the operating system or a power loss costs at most the
+    /// trials of one interval, which a resume runs again. Each trial is saved to the page
+    /// cache as soon as it completes, so a killed cosim loses none. 0 syncs after every
+    /// trial.
     #[arg(long, value_name = "SECONDS", default_value = "1", value_parser = non_negative)]
     sync_interval: f64,
     /// After the run, write an IlcController FMU (atomically) that replays the feedforward
