@@ -3,9 +3,11 @@
 mod cli_bad_input;
 mod cli_commands;
 mod cli_errors;
+mod ilc_crash_points;
 mod ilc_loop;
 mod ilc_resume;
 mod importer_findings;
+mod kill_fixtures;
 mod reliability_kill;
 mod reliability_multi_fmu;
 mod reliability_threads;
