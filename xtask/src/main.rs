@@ -19,8 +19,9 @@ const USAGE: &str = "\
 usage: cargo xtask <command>
 
 commands:
-  setup            install what is missing: libclang-dev, fonts-dejavu-core and python3-venv
-                   through apt-get, and the pinned Python venv .venv/ (tests/requirements.txt)
+  setup            install what is missing: libclang-dev, fonts-dejavu-core, python3-venv and
+                   libtbb12 through apt-get, and the pinned Python venv .venv/
+                   (tests/requirements.txt)
   fmu              build the release plant and controller libraries and write
                    <target>/fmu/TwoLinkArm.fmu and <target>/fmu/IlcController.fmu
   test             setup, cargo fmt --check, clippy -D warnings, fmu, cargo test --release,

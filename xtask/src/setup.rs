@@ -1,7 +1,8 @@
 //! `cargo xtask setup`: installs what the build and the tests need, idempotently.
 //!
 //! - Debian packages through `apt-get` when missing: `libclang-dev` (bindgen in `fmi-sys`),
-//!   `fonts-dejavu-core` (the font the plots render with, [`FONT_PATH`]) and `python3-venv`.
+//!   `fonts-dejavu-core` (the font the plots render with, [`FONT_PATH`]), `python3-venv` and
+//!   `libtbb12` (the ecos engine of the tests).
 //! - A Python venv at `.venv/` with the exact versions pinned in [`REQUIREMENTS`]. It is
 //!   rebuilt from scratch only when that file differs from the copy stored in the venv.
 //!
@@ -63,7 +64,7 @@ struct SystemNeed {
     scope: Scope,
 }
 
-const SYSTEM_NEEDS: [SystemNeed; 3] = [
+const SYSTEM_NEEDS: [SystemNeed; 4] = [
     SystemNeed {
         package: "libclang-dev",
         why: "bindgen in the fmi-sys build script loads libclang",
@@ -80,6 +81,12 @@ const SYSTEM_NEEDS: [SystemNeed; 3] = [
         package: "python3-venv",
         why: "the FMPy tests run in a venv made by `python3 -m venv`",
         present: python_venv_present,
+        scope: Scope::Tests,
+    },
+    SystemNeed {
+        package: "libtbb12",
+        why: "the ecos co-simulation engine (ecospy) of the FMPy tests links libtbb.so.12",
+        present: tbb_present,
         scope: Scope::Tests,
     },
 ];
@@ -200,6 +207,20 @@ fn is_dev_libclang(name: &str) -> bool {
     }
 }
 
+/// Whether `libtbb.so.12` is in `/usr/lib` or one of its `*-linux-gnu` directories.
+fn tbb_present() -> bool {
+    let mut dirs = vec![PathBuf::from("/usr/lib")];
+    if let Ok(entries) = fs::read_dir("/usr/lib") {
+        dirs.extend(
+            entries
+                .flatten()
+                .filter(|e| e.file_name().to_string_lossy().ends_with("-linux-gnu"))
+                .map(|e| e.path()),
+        );
+    }
+    dirs.iter().any(|dir| dir.join("libtbb.so.12").exists())
+}
+
 fn font_present() -> bool {
     Path::new(FONT_PATH).is_file()
 }
@@ -258,8 +279,10 @@ fn ensure_venv(root: &Path) -> Result<PathBuf> {
             .args(["--disable-pip-version-check", "--only-binary=:all:", "-r"])
             .arg(&req_path),
     )?;
-    util::run(Command::new(&python).args(["-c", "import fmpy, pythonfmu, pytest, numpy, scipy"]))
-        .context("the venv was built but its packages do not import")?;
+    util::run(
+        Command::new(&python).args(["-c", "import fmpy, pythonfmu, pytest, numpy, scipy, ecospy"]),
+    )
+    .context("the venv was built but its packages do not import")?;
     util::write_atomic(&venv.join(STAMP), requirements.as_bytes())?;
     eprintln!(
         "setup: venv ready in {:.1} s",
