@@ -24,6 +24,10 @@ from fmpy.logging import addLoggerProxy
 from artifacts import artifact
 
 H = 1e-3
+# FMPy's logger proxy (fmpy.logging) keeps the last logger it was given in a C global and calls
+# it for later instances too: the callbacks made here must outlive the test module, or a later
+# test's FMU calls a freed Python function.
+KEEP_ALIVE = []
 
 
 @pytest.fixture
@@ -38,11 +42,16 @@ def controller():
 
     slave = FMU2Slave(guid=md.guid, unzipDirectory=unzipdir,
                       modelIdentifier=md.coSimulation.modelIdentifier, instanceName="c")
-    slave.instantiate(loggingOn=False, callbacks=_callbacks(logger))
+    callbacks = _callbacks(logger)
+    KEEP_ALIVE.append((logger, callbacks))
+    slave.instantiate(loggingOn=False, callbacks=callbacks)
     slave.setupExperiment(startTime=0.0)
     slave.enterInitializationMode()
     slave.exitInitializationMode()
-    yield md, slave, messages
+    freed = []
+    yield md, slave, messages, freed
+    if not freed:
+        slave.freeInstance()
     shutil.rmtree(unzipdir, ignore_errors=True)
 
 
@@ -57,12 +66,12 @@ def _callbacks(logger):
 
 
 def test_the_fmu_does_not_promise_variable_steps(controller):
-    md, _, _ = controller
+    md, _, _, _ = controller
     assert md.coSimulation.canHandleVariableCommunicationStepSize is False
 
 
 def test_an_off_grid_step_is_an_error_after_which_cleanup_succeeds(controller):
-    _, slave, messages = controller
+    _, slave, messages, freed = controller
     slave.doStep(currentCommunicationPoint=0.0, communicationStepSize=3 * H)
     good = slave.getReal([slave_vr(controller, "tau1")])
     with pytest.raises(FMICallException) as failure:
@@ -73,8 +82,9 @@ def test_an_off_grid_step_is_an_error_after_which_cleanup_succeeds(controller):
     assert slave.getReal([slave_vr(controller, "tau1")]) == good
     slave.terminate()
     slave.freeInstance()
+    freed.append(True)
 
 
 def slave_vr(controller, name):
-    md, _, _ = controller
+    md = controller[0]
     return next(v.valueReference for v in md.modelVariables if v.name == name)
