@@ -57,7 +57,7 @@ pub struct SimulateArgs {
     /// Output CSV file (default: standard output), written atomically.
     #[arg(long, value_name = "CSV")]
     out: Option<PathBuf>,
-    /// Write Reals with N significant digits (`%.<N>g`, as FMPy before 0.3.2x); by default
+    /// Write Reals with N significant digits (`%.<N>g`, as older FMPy versions did); by default
     /// each is the shortest text that reads back to the same double, as FMPy 0.3.32 writes it.
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u8).range(1..=17))]
     digits: Option<u8>,

@@ -1,6 +1,6 @@
 //! Number formatting for CSV files: the shortest text that reads back to the same double,
 //! laid out as Python's `repr` (what FMPy 0.3.32's `write_csv` writes, through `str()` of a
-//! numpy float64), C's `%.<P>g` (older FMPy, through `numpy.savetxt(fmt='%g')`, and
+//! numpy float64), C's `%.<P>g` (older FMPy versions, through `numpy.savetxt(fmt="%g")`, and
 //! `--digits`), and Rust's shortest round-trip form for the project's own files that are
 //! read back.
 
