@@ -5,7 +5,7 @@
 use crate::control::Controller;
 use crate::error::{check_gains, check_joints, ControllerError, Result};
 use crate::grid::{check_on_grid, grid_steps};
-use crate::law::{ArimotoLaw, LawKind, LearningLaw};
+use crate::law::{ArimotoLaw, LawKind, LearningLaw, LAW_SETTING_PREFIX};
 use crate::memory::{MemorySettings, TrialMemory};
 use crate::qfilter::QFilter;
 use crate::record::TrialRecord;
@@ -148,6 +148,11 @@ impl IlcController {
         };
         let mut memory_settings = settings.memory_settings(&*trajectory);
         memory_settings.law = law.name().to_owned();
+        for (name, value) in law.recorded_settings() {
+            memory_settings
+                .extra
+                .insert(format!("{LAW_SETTING_PREFIX}{name}"), value);
+        }
         let memory = match memory {
             Some(memory) => {
                 memory.check_compatible(&memory_settings, samples, h)?;

@@ -57,9 +57,11 @@
 
 use crate::error::{check_gains, check_joints, ControllerError, Result};
 use crate::memory::TrialMemory;
+use crate::norm_optimal::Sensitivity;
 use crate::qfilter::QFilter;
 use crate::record::TrialRecord;
 use crate::trajectory::Trajectory;
+use std::collections::BTreeMap;
 use std::fmt;
 use std::str::FromStr;
 
@@ -78,7 +80,40 @@ pub trait LearningLaw: Send + Sync {
         record: &TrialRecord,
         trajectory: &dyn Trajectory,
     ) -> Result<()>;
+
+    /// Settings of the law (parameters with their defaults filled in) that the memory
+    /// records, as `law.NAME` ([`LAW_SETTING_PREFIX`]), so that a resume with other values is
+    /// refused. None by default.
+    fn recorded_settings(&self) -> BTreeMap<String, String> {
+        BTreeMap::new()
+    }
+
+    /// True if the law learns from a model's [`Sensitivity`], which the master must then be
+    /// able to compute (see [`LearningLaw::linearise_about`]). False by default.
+    fn needs_sensitivity(&self) -> bool {
+        false
+    }
+
+    /// Asked by the master after trial `trial` has run, before the update from it (`memory`
+    /// is the memory that trial ran with): the feedforward about which the law wants the
+    /// trial linearised now, or `None` if it keeps the sensitivity it has. The master then
+    /// hands it in with [`LearningLaw::set_sensitivity`]. `None` by default.
+    fn linearise_about(&self, _trial: u64, _memory: &TrialMemory) -> Option<Vec<Vec<f64>>> {
+        None
+    }
+
+    /// Takes the sensitivity the law asked for. The default refuses it: the law uses none.
+    fn set_sensitivity(&self, _sensitivity: Sensitivity) -> Result<()> {
+        Err(ControllerError::InvalidParameter {
+            name: "sensitivity".into(),
+            value: self.name().into(),
+            reason: "this learning law does not use a sensitivity".into(),
+        })
+    }
 }
+
+/// The prefix of a law's settings in [`crate::MemorySettings::extra`]: `law.NAME`.
+pub const LAW_SETTING_PREFIX: &str = "law.";
 
 /// Which of the Arimoto-type update laws to use (see the [module docs](self)).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

@@ -46,6 +46,10 @@ pub struct TrialMemory {
     trials: u64,
     settings: MemorySettings,
     feedforward: Vec<Vec<f64>>,
+    /// The feedforward a model-based law last linearised the trial about (see
+    /// [`crate::LearningLaw::linearise_about`]), so that a resume rebuilds the same model.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    linearised_about: Option<Vec<Vec<f64>>>,
 }
 
 impl TrialMemory {
@@ -58,6 +62,7 @@ impl TrialMemory {
             trials: 0,
             settings,
             feedforward: vec![vec![0.0; samples]; n_joints],
+            linearised_about: None,
         };
         memory.validate()?;
         Ok(memory)
@@ -91,6 +96,22 @@ impl TrialMemory {
     /// Learned feedforward v_j(t_k) of joint `j` (0-based). Panics if `j` ≥ n.
     pub fn feedforward(&self, j: usize) -> &[f64] {
         &self.feedforward[j]
+    }
+
+    /// The learned feedforward of every joint.
+    pub fn feedforward_all(&self) -> &[Vec<f64>] {
+        &self.feedforward
+    }
+
+    /// The feedforward a model-based law last linearised the trial about, if any.
+    pub fn linearised_about(&self) -> Option<&[Vec<f64>]> {
+        self.linearised_about.as_deref()
+    }
+
+    /// Records the feedforward a model-based law linearised the trial about (its shape must
+    /// be the memory's; [`TrialMemory::save`] checks it).
+    pub fn set_linearised_about(&mut self, about: Option<Vec<Vec<f64>>>) {
+        self.linearised_about = about;
     }
 
     /// Mutable learned feedforward, one vector of N + 1 samples per joint, for learning laws.
@@ -257,6 +278,18 @@ impl TrialMemory {
             }
             if let Some(k) = v.iter().position(|x| !x.is_finite()) {
                 return bad(format!("joint {} sample {k} is {}", j + 1, v[k]));
+            }
+        }
+        if let Some(about) = &self.linearised_about {
+            let finite = about.iter().flatten().all(|x| x.is_finite());
+            if about.len() != self.feedforward.len()
+                || about.iter().any(|v| v.len() != samples)
+                || !finite
+            {
+                return bad(format!(
+                    "linearised_about must be {} joints of {samples} finite samples",
+                    self.feedforward.len()
+                ));
             }
         }
         Ok(())
