@@ -300,7 +300,7 @@ impl LearningLaw for NormOptimalLaw {
             norm_sq,
             factor: None,
         });
-        self.prepare(1)
+        Ok(())
     }
 
     fn update(

@@ -16,10 +16,11 @@ use controller::{CsvTrajectory, IlcSettings, PaperTrajectory, Trajectory, TrialM
 use cosim::export::ControllerExport;
 use cosim::importer::Fmu;
 use cosim::master::{
-    arm_experiment_with_law, set_law_param, ArmIlcConfig, Friction, LawSpec, Laws, Restart,
-    TrialOutcome,
+    arm_experiment_with_law, arm_sensitivity_model, set_law_param, ArmIlcConfig, Difference,
+    FiniteDifference, Friction, LawSpec, Laws, Restart, TrialOutcome,
 };
 use cosim::output::{is_sampled_trial, ResultsDir, SummaryRow};
+use cosim::sweep::Target;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::collections::BTreeMap;
 use std::io::IsTerminal;
@@ -54,6 +55,30 @@ pub struct IlcArgs {
     /// Recorded in the memory as `law.NAME`.
     #[arg(long = "law-param", value_name = "NAME=VALUE", value_parser = law_param)]
     law_params: Vec<(String, f64)>,
+    /// A controller gain as `cosim sweep --param ilc.*` names it (repeatable): `kp`, `kv`,
+    /// `learning_gain`, `lambda` for every joint, `kp1`, `lambda2`, ... for one (1-based).
+    /// Default: the paper's, L = 6, Λ = 7/3, Kp = 2 Kv = diag(160, 80).
+    #[arg(long = "gain", value_name = "NAME=VALUE", value_parser = law_param)]
+    gains: Vec<(String, f64)>,
+    /// The model FMU a model-based law (norm-optimal) differentiates (default: the plant
+    /// FMU). It is set up like the plant: friction model, initial state, --param, then
+    /// --model-param.
+    #[arg(long = "model-fmu", value_name = "FMU")]
+    model_fmu: Option<PathBuf>,
+    /// A parameter of the model only (repeatable), applied after --param: the learner's
+    /// model then differs from the plant it controls.
+    #[arg(long = "model-param", value_name = "NAME=VALUE")]
+    model_params: Vec<String>,
+    /// Perturbation δ [N·m] of the finite differences of the model (docs/learning.md).
+    #[arg(long = "fd-delta", value_name = "DELTA", default_value = "1e-4", value_parser = positive)]
+    fd_delta: f64,
+    /// Finite differences of the model: forward or central.
+    #[arg(long = "fd-difference", value_name = "KIND", default_value = "forward",
+          value_parser = |s: &str| s.parse::<Difference>())]
+    fd_difference: Difference,
+    /// Worker threads (one model instance each) for the sensitivity (default: one per core).
+    #[arg(long = "workers", value_name = "N", value_parser = at_least_one)]
+    workers: Option<u64>,
     /// Zero-phase low-pass Q-filter on the memory update, cut-off in Hz (default: none).
     #[arg(long = "q-filter", value_name = "HZ", value_parser = positive)]
     q_filter: Option<f64>,
@@ -129,6 +154,14 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
         q_filter_hz: args.q_filter,
         ..IlcSettings::paper()
     };
+    let fmu =
+        Fmu::open(&args.fmu).with_context(|| format!("cannot open FMU {}", args.fmu.display()))?;
+    for (name, value) in &args.gains {
+        let target = Target::resolve(&format!("ilc.{name}"), &fmu, n)
+            .map_err(|e| anyhow::anyhow!("--gain {name}: {e}"))?;
+        let mut ignored = Vec::new();
+        target.apply(*value, &mut settings, &mut ignored);
+    }
     let law_params: BTreeMap<String, f64> = args.law_params.iter().cloned().collect();
     for (name, &value) in &law_params {
         set_law_param(&mut settings, name, value);
@@ -139,6 +172,35 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
         step: args.step,
         params: &law_params,
     })?;
+    let model_fmu = match &args.model_fmu {
+        Some(path) => Some(
+            Fmu::open(path)
+                .with_context(|| format!("cannot open the model FMU {}", path.display()))?,
+        ),
+        None => None,
+    };
+    let method = FiniteDifference {
+        delta: args.fd_delta,
+        difference: args.fd_difference,
+        workers: args
+            .workers
+            .map_or(FiniteDifference::default().workers, |w| w as usize),
+    };
+    if law.needs_sensitivity() {
+        record_model(
+            &mut settings,
+            model_fmu.as_ref(),
+            &fmu,
+            &args.model_params,
+            method,
+        )?;
+    } else if model_fmu.is_some() || !args.model_params.is_empty() {
+        anyhow::bail!(
+            "--model-fmu and --model-param are for a law that learns from a model \
+             (norm-optimal); `{}` uses none",
+            args.law
+        );
+    }
     let config = ArmIlcConfig {
         friction: args.friction,
         parameters: args.params.clone(),
@@ -159,16 +221,27 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
             )
         })
         .transpose()?;
-    let fmu =
-        Fmu::open(&args.fmu).with_context(|| format!("cannot open FMU {}", args.fmu.display()))?;
     let dir = args
         .out
         .clone()
         .unwrap_or_else(|| Path::new("results").join(args.friction.name()));
     let resumed = memory.as_ref().map(|m| m.trials());
-    let experiment = arm_experiment_with_law(&fmu, "plant", trajectory, &config, law, memory);
+    let needs_model = law.needs_sensitivity();
+    let experiment =
+        arm_experiment_with_law(&fmu, "plant", trajectory.clone(), &config, law, memory);
     let mut experiment = experiment
         .with_context(|| format!("cannot set up the ILC experiment on {}", args.fmu.display()))?;
+    if needs_model {
+        let model = arm_sensitivity_model(
+            model_fmu.as_ref().unwrap_or(&fmu),
+            trajectory,
+            &config,
+            &args.model_params,
+            method,
+        )
+        .context("cannot set up the model for the sensitivity")?;
+        experiment = experiment.with_model(model);
+    }
     let mut results = match resumed {
         Some(m) => ResultsDir::resume(&dir, n, m)?,
         None => ResultsDir::create(&dir, n)?,
@@ -190,6 +263,18 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
         let sampled = is_sampled_trial(outcome.trial, last);
         let samples = sampled.then_some((outcome.record, outcome.measured));
         results.record_trial(row, samples, outcome.memory)?;
+        if let Some(build) = outcome.linearisation {
+            bar.suspend(|| {
+                println!(
+                    "trial {}: G built about this trial in {:.3} s ({} workers); update with \
+                     factorisation {:.3} s",
+                    outcome.trial,
+                    build.as_secs_f64(),
+                    method.workers,
+                    outcome.update.as_secs_f64()
+                )
+            });
+        }
         bar.set_position(outcome.trial);
         bar.set_message(format!("error_l1 {:.3e}", outcome.metrics.error_l1));
         Ok::<(), cosim::output::ResultsError>(())
@@ -224,6 +309,37 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
         return Ok(super::Outcome::Interrupted);
     }
     Ok(super::Outcome::Done)
+}
+
+/// Records the model a model-based law differentiates in the memory settings: its source
+/// (`plant`, or the model FMU's name and GUID), each --model-param as parsed, and δ and the
+/// difference, so that a resume with another model is refused by name.
+fn record_model(
+    settings: &mut IlcSettings,
+    model_fmu: Option<&Fmu>,
+    plant: &Fmu,
+    model_params: &[String],
+    method: FiniteDifference,
+) -> anyhow::Result<()> {
+    let extra = &mut settings.extra;
+    let source = match model_fmu {
+        Some(m) => {
+            let md = m.model_description();
+            format!("{} {}", md.model_name, md.guid)
+        }
+        None => "plant".into(),
+    };
+    extra.insert("model.source".into(), source);
+    for text in model_params {
+        let a = model_fmu
+            .unwrap_or(plant)
+            .parse_assignment(text)
+            .with_context(|| format!("--model-param {text}"))?;
+        extra.insert(format!("model.param.{}", a.name), a.value.to_string());
+    }
+    extra.insert("model.fd_delta".into(), method.delta.to_string());
+    extra.insert("model.fd_difference".into(), method.difference.to_string());
+    Ok(())
 }
 
 /// Prints error_l1 at trials 1, 10, 50, 100, 200, 400 and the last, and the reduction ratio.

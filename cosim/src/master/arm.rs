@@ -10,6 +10,7 @@
 use super::error::MasterError;
 use super::fmu_slave::{FmuSlave, Restart, SlaveSetup};
 use super::ilc::IlcExperiment;
+use super::sensitivity::{FiniteDifference, SensitivityModel};
 use crate::importer::{Assignment, Fmu, ImportError, Value};
 use controller::{IlcController, IlcSettings, LearningLaw, Trajectory, TrialMemory};
 use std::fmt;
@@ -192,6 +193,45 @@ pub fn arm_experiment_with_law(
     };
     let slave = FmuSlave::new(fmu, name, setup)?;
     IlcExperiment::new(slave, controller)
+}
+
+/// The model a model-based law (norm-optimal ILC) is linearised on: `model_fmu` (the plant
+/// FMU, or another) set up like the plant of `config` — friction model, initial state, the
+/// run's parameters — and then `model_parameters` on top, so that the learner may use a
+/// model that differs from the plant it controls.
+pub fn arm_sensitivity_model(
+    model_fmu: &Fmu,
+    trajectory: Arc<dyn Trajectory>,
+    config: &ArmIlcConfig,
+    model_parameters: &[String],
+    method: FiniteDifference,
+) -> Result<SensitivityModel, MasterError> {
+    let model_config = ArmIlcConfig {
+        parameters: config
+            .parameters
+            .iter()
+            .chain(model_parameters)
+            .cloned()
+            .collect(),
+        ..config.clone()
+    };
+    let (inputs, outputs) = arm_signals(trajectory.n_joints());
+    let setup = SlaveSetup {
+        inputs,
+        outputs,
+        parameters: arm_parameters(model_fmu, &*trajectory, &model_config)?,
+        start_time: 0.0,
+        stop_time: Some(trajectory.duration()),
+        restart: Restart::RestoreState,
+    };
+    SensitivityModel::new(
+        model_fmu,
+        setup,
+        trajectory,
+        &config.settings,
+        config.step,
+        method,
+    )
 }
 
 #[cfg(test)]

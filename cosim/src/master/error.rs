@@ -47,6 +47,13 @@ pub enum MasterError {
         /// Why it is invalid.
         reason: &'static str,
     },
+    /// The model a learning law differentiates is unusable, or the law needs one and the
+    /// experiment has none.
+    #[error("sensitivity model: {reason}")]
+    Model {
+        /// What is wrong.
+        reason: String,
+    },
     /// Persisting the results of a completed trial failed.
     #[error("cannot save the results of trial {trial}")]
     Persist {

@@ -51,10 +51,12 @@
 //!   `--law p` hardly learns (0.106 at 100) and grows again after trial 300.
 
 use super::error::MasterError;
+use super::sensitivity::SensitivityModel;
 use super::slave::Slave;
 use crate::output::trial_csv::Measured;
 use controller::{Controller, IlcController, TrialMemory, TrialMetrics, TrialRecord};
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
 
 /// The results of one completed trial, handed to the `after` hook of
 /// [`IlcExperiment::run`].
@@ -70,6 +72,11 @@ pub struct TrialOutcome<'a> {
     pub measured: &'a Measured,
     /// The memory after the learning update of this trial (its trial count is `trial`).
     pub memory: &'a TrialMemory,
+    /// Wall time of the sensitivity built about this trial, if the law asked for one.
+    pub linearisation: Option<Duration>,
+    /// Wall time of the learning update (for norm-optimal ILC including a factorisation
+    /// when G or r changed).
+    pub update: Duration,
 }
 
 /// How a call of [`IlcExperiment::run`] ended.
@@ -94,6 +101,8 @@ pub struct IlcExperiment<S: Slave> {
     tau: Vec<f64>,
     /// The memory the last completed trial ran with (before its learning update).
     ran_with: Option<TrialMemory>,
+    /// The model a model-based law is linearised on.
+    model: Option<SensitivityModel>,
 }
 
 impl<S: Slave> IlcExperiment<S> {
@@ -115,9 +124,17 @@ impl<S: Slave> IlcExperiment<S> {
             y: vec![0.0; 2 * n],
             tau: vec![0.0; n],
             ran_with: None,
+            model: None,
             slave,
             controller,
         })
+    }
+
+    /// The experiment with `model` to compute the sensitivity a model-based law (e.g.
+    /// norm-optimal ILC) asks for ([`controller::LearningLaw::linearise_about`]).
+    pub fn with_model(mut self, model: SensitivityModel) -> Self {
+        self.model = Some(model);
+        self
     }
 
     /// The controller (its memory holds the trial count and the learned feedforward).
@@ -160,7 +177,10 @@ impl<S: Slave> IlcExperiment<S> {
             self.run_trial(trial)?;
             let metrics = self.record.metrics();
             let ran_with = self.controller.memory().clone();
+            let linearisation = self.linearise(trial)?;
+            let started = Instant::now();
             self.controller.learn(&self.record)?;
+            let update = started.elapsed();
             self.ran_with = Some(ran_with);
             let outcome = TrialOutcome {
                 trial,
@@ -168,6 +188,8 @@ impl<S: Slave> IlcExperiment<S> {
                 record: &self.record,
                 measured: &self.measured,
                 memory: self.controller.memory(),
+                linearisation,
+                update,
             };
             after(&outcome).map_err(|e| MasterError::Persist {
                 trial,
@@ -180,6 +202,25 @@ impl<S: Slave> IlcExperiment<S> {
             total: self.controller.memory().trials(),
             stopped,
         })
+    }
+
+    /// Hands the law the sensitivity about the feedforward it asks for after `trial`, if any;
+    /// returns the build time.
+    fn linearise(&mut self, trial: u64) -> Result<Option<Duration>, MasterError> {
+        let law = self.controller.law();
+        let Some(about) = law.linearise_about(trial, self.controller.memory()) else {
+            return Ok(None);
+        };
+        let model = self.model.as_ref().ok_or_else(|| MasterError::Model {
+            reason: format!(
+                "the learning law `{}` learns from a model's sensitivity, and the experiment \
+                 has no model FMU to differentiate",
+                law.name()
+            ),
+        })?;
+        let linearisation = model.linearise(&about)?;
+        law.set_sensitivity(linearisation.sensitivity)?;
+        Ok(Some(linearisation.elapsed))
     }
 
     /// Runs one trial (see the [module docs](self)) into the record and measured buffers.

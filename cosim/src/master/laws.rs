@@ -4,7 +4,7 @@
 //! A [`Laws`] maps law names to factories. Each factory builds a `Box<dyn LearningLaw>` from
 //! a [`LawSpec`]: the run's controller settings (L, Λ, Kp, Kv, Q-filter cutoff), the
 //! communication step and the numeric `--law-param NAME=VALUE` values. [`Laws::builtin`]
-//! holds the four [`LawKind`]s; a user's own binary registers more and runs the whole CLI
+//! holds the four [`LawKind`]s and norm-optimal ILC; a user's own binary registers more and runs the whole CLI
 //! with them through [`crate::cli::main`]:
 //!
 //! ```no_run
@@ -30,7 +30,10 @@
 //! The memory records the law's name and, as `law.NAME` settings, its parameters, so a
 //! resume (`--memory`) with another law or other parameters is refused by name.
 
-use controller::{ControllerError, IlcSettings, LawKind, LearningLaw};
+use controller::{
+    ControllerError, IlcSettings, LawKind, LearningLaw, NormOptimalLaw, NormOptimalSchedule,
+    QFilter, LAW_SETTING_PREFIX, NORM_OPTIMAL,
+};
 use std::collections::BTreeMap;
 use std::fmt;
 
@@ -117,7 +120,7 @@ impl LawSpec<'_> {
 
 /// The prefix under which a law's parameters are recorded in [`IlcSettings::extra`], and so
 /// in the trial memory: `law.NAME`. `cosim sweep` also takes it for a swept law parameter.
-pub const LAW_PARAM_PREFIX: &str = "law.";
+pub const LAW_PARAM_PREFIX: &str = LAW_SETTING_PREFIX;
 
 /// Records the law parameter `name` = `value` in `settings` (as `law.NAME`, in shortest
 /// round-trip form).
@@ -156,17 +159,58 @@ impl Laws {
     }
 
     /// The built-in laws `pd`, `p`, `d` and `current-iteration` ([`LawKind`]), with the
-    /// settings' L, Λ and Q-filter; they take no parameters.
+    /// settings' L, Λ and Q-filter (they take no parameters), and `norm-optimal`.
     pub fn builtin() -> Self {
-        LawKind::ALL.into_iter().fold(Self::empty(), |laws, kind| {
-            laws.register(kind.name(), move |spec| {
-                spec.accept_only(&[])?;
-                let settings = IlcSettings {
-                    law: kind,
-                    ..spec.settings.clone()
-                };
-                Ok(Box::new(settings.arimoto_law(spec.step)?))
+        LawKind::ALL
+            .into_iter()
+            .fold(Self::empty(), |laws, kind| {
+                laws.register(kind.name(), move |spec| {
+                    spec.accept_only(&[])?;
+                    let settings = IlcSettings {
+                        law: kind,
+                        ..spec.settings.clone()
+                    };
+                    Ok(Box::new(settings.arimoto_law(spec.step)?))
+                })
             })
+            .with_norm_optimal()
+    }
+
+    /// [`Laws::builtin`] plus `norm-optimal` ([`NormOptimalLaw`]), which takes the
+    /// parameters `r`, `r_late`, `lower_at`, `rebuild`, `rebuild2` and `decay` of its
+    /// [`NormOptimalSchedule`] (defaults: [`NormOptimalSchedule::default`]) and the
+    /// settings' Q-filter. The master computes its sensitivity from a model FMU
+    /// ([`super::sensitivity`]).
+    fn with_norm_optimal(self) -> Self {
+        self.register(NORM_OPTIMAL, |spec| {
+            spec.accept_only(&["r", "r_late", "lower_at", "rebuild", "rebuild2", "decay"])?;
+            let defaults = NormOptimalSchedule::default();
+            let value =
+                |name: &str, default: f64| spec.params.get(name).copied().unwrap_or(default);
+            let trial = |name: &str, default: u64| {
+                let v = value(name, default as f64);
+                if v >= 0.0 && v.fract() == 0.0 && v < 1e15 {
+                    Ok(v as u64)
+                } else {
+                    Err(spec.invalid(format!(
+                        "`{name}` = {v} is not a trial number (0, 1, 2, ...)"
+                    )))
+                }
+            };
+            let schedule = NormOptimalSchedule {
+                r: value("r", defaults.r),
+                r_late: value("r_late", defaults.r_late),
+                lower_at: trial("lower_at", defaults.lower_at)?,
+                rebuild: trial("rebuild", defaults.rebuild)?,
+                rebuild2: trial("rebuild2", defaults.rebuild2)?,
+                decay: value("decay", defaults.decay),
+            };
+            let q_filter = spec
+                .settings
+                .q_filter_hz
+                .map(|f| QFilter::new(f, spec.step))
+                .transpose()?;
+            Ok(Box::new(NormOptimalLaw::new(schedule, q_filter)?))
         })
     }
 
@@ -253,7 +297,7 @@ mod tests {
         let err = error(&laws, &spec("pid", &none));
         assert_eq!(
             err,
-            "unknown learning law `pid` (known: pd, p, d, current-iteration)"
+            "unknown learning law `pid` (known: pd, p, d, current-iteration, norm-optimal)"
         );
         let gamma = BTreeMap::from([("gamma".to_owned(), 0.1)]);
         let err = error(&laws, &spec("pd", &gamma));
@@ -271,7 +315,7 @@ mod tests {
         });
         assert_eq!(
             laws.names().collect::<Vec<_>>(),
-            ["pd", "p", "d", "current-iteration", "mine"]
+            ["pd", "p", "d", "current-iteration", "norm-optimal", "mine"]
         );
         assert_eq!(
             error(&laws, &spec("mine", &BTreeMap::new())),

@@ -9,14 +9,18 @@ pub mod fmu_slave;
 pub mod ilc;
 pub mod input;
 pub mod laws;
+pub mod sensitivity;
 pub mod simulate;
 mod slave;
 
-pub use arm::{arm_experiment, arm_experiment_with_law, ArmIlcConfig, Friction};
+pub use arm::{
+    arm_experiment, arm_experiment_with_law, arm_sensitivity_model, ArmIlcConfig, Friction,
+};
 pub use error::MasterError;
 pub use fmu_slave::{FmuSlave, Restart, SlaveSetup};
 pub use ilc::{IlcExperiment, RunSummary, TrialOutcome};
 pub use input::{InputError, InputTable};
 pub use laws::{law_params, set_law_param, LawError, LawFactory, LawSpec, Laws, LAW_PARAM_PREFIX};
+pub use sensitivity::{Difference, FiniteDifference, Linearisation, SensitivityModel};
 pub use simulate::{recorded_outputs, simulate, SimulationSpec};
 pub use slave::{Slave, SlaveError};
