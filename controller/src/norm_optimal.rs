@@ -285,6 +285,8 @@ impl LearningLaw for NormOptimalLaw {
     }
 
     fn set_sensitivity(&self, g: Sensitivity) -> Result<()> {
+        // The old G, Gram matrix and factor go first: 3 × 32 MB for a 1 s / 1 ms trial.
+        *self.state() = None;
         let gram = causal_gram(g.matrix(), g.n_joints());
         let norm_sq = largest_eigenvalue(&gram);
         if !(norm_sq > 0.0 && norm_sq.is_finite()) {

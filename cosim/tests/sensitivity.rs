@@ -71,7 +71,9 @@ fn analytic(steps: usize, kp: &[f64], kv: &[f64]) -> DMatrix<f64> {
     phi[(0, 2)] = H;
     phi[(1, 3)] = H;
     let mut gamma = nalgebra::Matrix4x2::zeros();
-    gamma.fixed_view_mut::<2, 2>(0, 0).copy_from(&(m_inv * H * H / 2.0));
+    gamma
+        .fixed_view_mut::<2, 2>(0, 0)
+        .copy_from(&(m_inv * H * H / 2.0));
     gamma.fixed_view_mut::<2, 2>(2, 0).copy_from(&(m_inv * H));
     let mut k = nalgebra::Matrix2x4::zeros();
     for j in 0..2 {
@@ -117,15 +119,22 @@ fn finite_differences_match_the_analytic_sensitivity_at_a_fixed_point() {
             difference,
             workers,
         };
-        let model =
-            arm_sensitivity_model(&fmu, trajectory.clone(), &config, &[], method).unwrap();
-        let g = model.linearise(&about).unwrap().sensitivity.matrix().clone();
+        let model = arm_sensitivity_model(&fmu, trajectory.clone(), &config, &[], method).unwrap();
+        let g = model
+            .linearise(&about)
+            .unwrap()
+            .sensitivity
+            .matrix()
+            .clone();
         // The arm is linear here up to the q-dependence of M (δq ≈ 1e-8 rad, a relative
         // effect of that order) and the integrator's error (rtol 1e-10). Measured: 1.7e-7 of
         // the largest entry for forward and central differences alike; the bound leaves a
         // factor of 6 and is far below the entries that matter.
         let error = (&g - &exact).amax();
-        eprintln!("{difference} ({workers} workers): max error / max entry = {:.3e}", error / scale);
+        eprintln!(
+            "{difference} ({workers} workers): max error / max entry = {:.3e}",
+            error / scale
+        );
         assert!(
             error <= 1e-6 * scale,
             "{difference} ({workers} workers): max error {error:e}, max |G| {scale:e}"

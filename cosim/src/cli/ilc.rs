@@ -9,7 +9,7 @@
 //! saved; a second one exits at once (all files are replaced atomically, so nothing is left
 //! half-written).
 
-use super::values::{at_least_one, law_param, positive};
+use super::values::{at_least_one, finite, law_param, positive};
 use anyhow::Context;
 use clap::Args;
 use controller::{CsvTrajectory, IlcSettings, PaperTrajectory, Trajectory, TrialMemory};
@@ -17,7 +17,7 @@ use cosim::export::ControllerExport;
 use cosim::importer::Fmu;
 use cosim::master::{
     arm_experiment_with_law, arm_sensitivity_model, set_law_param, ArmIlcConfig, Difference,
-    FiniteDifference, Friction, LawSpec, Laws, Restart, TrialOutcome,
+    FiniteDifference, Friction, LawSpec, Laws, MeasurementNoise, Restart, TrialOutcome,
 };
 use cosim::output::{is_sampled_trial, ResultsDir, SummaryRow};
 use cosim::sweep::Target;
@@ -79,6 +79,14 @@ pub struct IlcArgs {
     /// Worker threads (one model instance each) for the sensitivity (default: one per core).
     #[arg(long = "workers", value_name = "N", value_parser = at_least_one)]
     workers: Option<u64>,
+    /// Seeded zero-mean Gaussian noise on the measured q [rad] (and q̇ [rad/s]) that the
+    /// feedback and the learning law see: SIGMA or SIGMA,SIGMA_DQ (default SIGMA_DQ = 0).
+    /// summary.csv keeps the true error; the measured one is printed.
+    #[arg(long, value_name = "SIGMA[,SIGMA_DQ]", value_parser = noise_levels)]
+    noise: Option<(f64, f64)>,
+    /// Seed of --noise.
+    #[arg(long = "noise-seed", value_name = "S", default_value = "1")]
+    noise_seed: u64,
     /// Zero-phase low-pass Q-filter on the memory update, cut-off in Hz (default: none).
     #[arg(long = "q-filter", value_name = "HZ", value_parser = positive)]
     q_filter: Option<f64>,
@@ -201,6 +209,16 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
             args.law
         );
     }
+    let noise = args
+        .noise
+        .map(|(q, dq)| MeasurementNoise::new(q, dq, args.noise_seed))
+        .transpose()?;
+    if let Some(noise) = &noise {
+        let extra = &mut settings.extra;
+        extra.insert("noise.sigma_q".into(), noise.sigma_q().to_string());
+        extra.insert("noise.sigma_dq".into(), noise.sigma_dq().to_string());
+        extra.insert("noise.seed".into(), noise.seed().to_string());
+    }
     let config = ArmIlcConfig {
         friction: args.friction,
         parameters: args.params.clone(),
@@ -242,6 +260,9 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
         .context("cannot set up the model for the sensitivity")?;
         experiment = experiment.with_model(model);
     }
+    if let Some(noise) = noise {
+        experiment = experiment.with_noise(noise)?;
+    }
     let mut results = match resumed {
         Some(m) => ResultsDir::resume(&dir, n, m)?,
         None => ResultsDir::create(&dir, n)?,
@@ -253,6 +274,8 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
     let stop = super::signals::stop_flag();
     let bar = progress(args.trials, done.min(args.trials));
     let last = args.trials;
+    let mut measured = Vec::new();
+    let mut growth = GrowthWarning::default();
     let summary = experiment.run(last, &stop, |outcome: &TrialOutcome<'_>| {
         let row = SummaryRow {
             trial: outcome.trial,
@@ -263,6 +286,12 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
         let sampled = is_sampled_trial(outcome.trial, last);
         let samples = sampled.then_some((outcome.record, outcome.measured));
         results.record_trial(row, samples, outcome.memory)?;
+        if let Some(m) = &outcome.measured_metrics {
+            measured.push((outcome.trial, m.error_l1));
+        }
+        if let Some(warning) = growth.check(results.rows()) {
+            bar.suspend(|| log::warn!("{warning}"));
+        }
         if let Some(build) = outcome.linearisation {
             bar.suspend(|| {
                 println!(
@@ -284,6 +313,12 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
         log::warn!("{problem}");
     }
     print_summary(results.rows(), results.dir());
+    if let (Some(first), Some(last)) = (measured.first(), measured.last()) {
+        println!(
+            "measured error_l1 (the noisy q the controller saw): trial {} {:.4e}, trial {} {:.4e}",
+            first.0, first.1, last.0, last.1
+        );
+    }
     if let Some(export) = &export {
         let memory = experiment.last_trial_memory().ok_or_else(|| {
             anyhow::anyhow!(
@@ -309,6 +344,49 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
         return Ok(super::Outcome::Interrupted);
     }
     Ok(super::Outcome::Done)
+}
+
+/// `SIGMA` or `SIGMA,SIGMA_DQ`, each finite and ≥ 0.
+fn noise_levels(text: &str) -> Result<(f64, f64), String> {
+    let level = |t: &str| {
+        let v = finite(t)?;
+        if v >= 0.0 {
+            Ok(v)
+        } else {
+            Err(format!("noise level `{t}` must be >= 0"))
+        }
+    };
+    match text.split_once(',') {
+        Some((q, dq)) => Ok((level(q)?, level(dq)?)),
+        None => Ok((level(text)?, 0.0)),
+    }
+}
+
+/// Warns, once per run, when error_l1 has grown to more than twice its minimum so far.
+#[derive(Debug, Default)]
+struct GrowthWarning {
+    warned: bool,
+}
+
+impl GrowthWarning {
+    /// The warning for the last of `rows`, if it is the first trial whose error_l1 exceeds
+    /// twice the smallest before it.
+    fn check(&mut self, rows: &[SummaryRow]) -> Option<String> {
+        let (last, before) = rows.split_last()?;
+        let best = before
+            .iter()
+            .min_by(|a, b| a.error_l1.total_cmp(&b.error_l1))?;
+        if self.warned || last.error_l1 <= 2.0 * best.error_l1 {
+            return None;
+        }
+        self.warned = true;
+        Some(format!(
+            "error_l1 of trial {} ({:.3e}) is more than twice its minimum ({:.3e} at trial {}): \
+             the learning is not stable in the long run (a --q-filter, or for norm-optimal a \
+             decay, keeps it down; docs/learning.md)",
+            last.trial, last.error_l1, best.error_l1, best.trial
+        ))
+    }
 }
 
 /// Records the model a model-based law differentiates in the memory settings: its source
@@ -394,5 +472,29 @@ mod tests {
         assert_eq!(super::ratio_in_words(1.0), "grew ×1.000");
         assert_eq!(super::ratio_in_words(3.233), "grew ×3.233");
         assert_eq!(super::ratio_in_words(0.0), "0");
+    }
+
+    #[test]
+    fn growth_past_twice_the_minimum_warns_once() {
+        let row = |trial, error_l1| super::SummaryRow {
+            trial,
+            error_l1,
+            error_max: 0.0,
+            error_rms: vec![0.0, 0.0],
+        };
+        let mut growth = super::GrowthWarning::default();
+        let mut rows = vec![row(1, 1.0), row(2, 0.1), row(3, 0.2)];
+        assert_eq!(growth.check(&rows), None, "exactly twice is not more");
+        rows.push(row(4, 0.2000001));
+        let warning = growth.check(&rows).unwrap();
+        assert!(
+            warning.contains("trial 4") && warning.contains("at trial 2"),
+            "{warning}"
+        );
+        rows.push(row(5, 0.5));
+        assert_eq!(growth.check(&rows), None, "once per run");
+        assert_eq!(super::noise_levels("1e-5"), Ok((1e-5, 0.0)));
+        assert_eq!(super::noise_levels("1e-5,2e-3"), Ok((1e-5, 2e-3)));
+        assert!(super::noise_levels("-1").is_err() && super::noise_levels("1,x").is_err());
     }
 }

@@ -51,6 +51,7 @@
 //!   `--law p` hardly learns (0.106 at 100) and grows again after trial 300.
 
 use super::error::MasterError;
+use super::noise::MeasurementNoise;
 use super::sensitivity::SensitivityModel;
 use super::slave::Slave;
 use crate::output::trial_csv::Measured;
@@ -64,8 +65,10 @@ use std::time::{Duration, Instant};
 pub struct TrialOutcome<'a> {
     /// 1-based trial number.
     pub trial: u64,
-    /// Error measures of the trial.
+    /// Error measures of the trial, from the plant's true outputs.
     pub metrics: TrialMetrics,
+    /// Error measures from the noisy measurements the controller saw, with noise on.
+    pub measured_metrics: Option<TrialMetrics>,
     /// e, ė and τ on the grid (N + 1 samples).
     pub record: &'a TrialRecord,
     /// Measured q and q̇ on the grid.
@@ -103,6 +106,8 @@ pub struct IlcExperiment<S: Slave> {
     ran_with: Option<TrialMemory>,
     /// The model a model-based law is linearised on.
     model: Option<SensitivityModel>,
+    /// Noise on the measurements, and the record of the true errors it needs.
+    noise: Option<(MeasurementNoise, TrialRecord)>,
 }
 
 impl<S: Slave> IlcExperiment<S> {
@@ -125,6 +130,7 @@ impl<S: Slave> IlcExperiment<S> {
             tau: vec![0.0; n],
             ran_with: None,
             model: None,
+            noise: None,
             slave,
             controller,
         })
@@ -135,6 +141,17 @@ impl<S: Slave> IlcExperiment<S> {
     pub fn with_model(mut self, model: SensitivityModel) -> Self {
         self.model = Some(model);
         self
+    }
+
+    /// The experiment with `noise` on the q and q̇ the controller and the learning law see.
+    pub fn with_noise(mut self, noise: MeasurementNoise) -> Result<Self, MasterError> {
+        let record = TrialRecord::new(
+            self.tau.len(),
+            self.controller.step_size(),
+            self.controller.steps() + 1,
+        )?;
+        self.noise = Some((noise, record));
+        Ok(self)
     }
 
     /// The controller (its memory holds the trial count and the learned feedforward).
@@ -175,7 +192,10 @@ impl<S: Slave> IlcExperiment<S> {
             }
             let trial = self.controller.memory().trials() + 1;
             self.run_trial(trial)?;
-            let metrics = self.record.metrics();
+            let (metrics, measured_metrics) = match &self.noise {
+                Some((_, truth)) => (truth.metrics(), Some(self.record.metrics())),
+                None => (self.record.metrics(), None),
+            };
             let ran_with = self.controller.memory().clone();
             let linearisation = self.linearise(trial)?;
             let started = Instant::now();
@@ -185,6 +205,7 @@ impl<S: Slave> IlcExperiment<S> {
             let outcome = TrialOutcome {
                 trial,
                 metrics,
+                measured_metrics,
                 record: &self.record,
                 measured: &self.measured,
                 memory: self.controller.memory(),
@@ -240,6 +261,9 @@ impl<S: Slave> IlcExperiment<S> {
         self.slave.restart().map_err(failed("restart", 0))?;
         self.controller.reset();
         self.record.clear();
+        if let Some((_, truth)) = &mut self.noise {
+            truth.clear();
+        }
         self.measured.clear();
         let trajectory = self.controller.trajectory().clone();
         for k in 0..=steps {
@@ -247,6 +271,11 @@ impl<S: Slave> IlcExperiment<S> {
             self.slave
                 .get_outputs(&mut self.y)
                 .map_err(failed("get_outputs", k))?;
+            if let Some((noise, truth)) = &mut self.noise {
+                let (q, dq) = self.y.split_at(n);
+                truth.push_measured(t, q, dq, &self.tau, &*trajectory)?;
+                noise.apply(trial, k, steps + 1, &mut self.y);
+            }
             let (q, dq) = self.y.split_at(n);
             self.controller.step(k, t, q, dq, &mut self.tau)?;
             self.record
