@@ -1,7 +1,9 @@
-//! `cargo xtask demo`: the paper's two experiments. Builds the FMU and the `cosim` CLI, runs
-//! iterative learning control with Coulomb + viscous and with Stribeck friction into
-//! `results/<case>/`, and prints the tracking error of trials 1, 10, 50 and 100 and how much
-//! learning reduced it.
+//! `cargo xtask demo`: the paper's two experiments, with the paper's law and with norm-optimal
+//! ILC. Builds the FMU and the `cosim` CLI, runs iterative learning control with Coulomb +
+//! viscous and with Stribeck friction into `results/<case>/` (the paper's PD-type law) and
+//! `results/<case>-norm-optimal/`, prints the tracking error of trials 1, 5, 10, 50 and 100
+//! of all four side by side and how much learning reduced it, and plots the four learning
+//! curves into `results/comparison.png` (`cosim compare`).
 
 use crate::fmu;
 use crate::util::{self, Workspace};
@@ -11,8 +13,11 @@ use std::path::Path;
 
 /// The paper's two friction cases, as `cosim ilc --friction` names them.
 const CASES: [&str; 2] = ["coulomb-viscous", "stribeck"];
+/// The laws compared: `cosim ilc --law` name, the suffix of the results directory and the
+/// column label's suffix.
+const LAWS: [(&str, &str, &str); 2] = [("pd", "", "pd"), ("norm-optimal", "-norm-optimal", "n-o")];
 /// Trials whose errors are printed (when the run has them).
-const REPORTED_TRIALS: [u32; 4] = [1, 10, 50, 100];
+const REPORTED_TRIALS: [u32; 5] = [1, 5, 10, 50, 100];
 
 /// Options of the demo.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -33,24 +38,39 @@ pub fn run(ws: &Workspace, options: Options) -> Result<()> {
     util::run(&mut ws.cargo(["build", "--release", "-p", "cosim", "--bin", "cosim"]))?;
     let cosim = ws.release_dir().join("cosim");
     let mut cases = Vec::new();
+    let mut compare = std::process::Command::new(&cosim);
+    compare.arg("compare").current_dir(&ws.root);
     for case in CASES {
-        let out = ws.root.join("results").join(case);
-        let mut cmd = std::process::Command::new(&cosim);
-        cmd.arg("ilc")
-            .arg("--fmu")
-            .arg(&fmu)
-            .args(["--friction", case, "--trials", &options.trials.to_string()])
-            .arg("--out")
-            .arg(&out)
-            .current_dir(&ws.root);
-        util::run(&mut cmd)?;
-        let summary = out.join("summary.csv");
-        let text = fs::read_to_string(&summary)
-            .with_context(|| format!("cosim ilc did not write {}", summary.display()))?;
-        cases.push((case, parse_summary(&text, &summary)?));
+        for (law, suffix, label) in LAWS {
+            let out = ws.root.join("results").join(format!("{case}{suffix}"));
+            let mut cmd = std::process::Command::new(&cosim);
+            cmd.arg("ilc")
+                .arg("--fmu")
+                .arg(&fmu)
+                .args(["--friction", case, "--law", law])
+                .args(["--trials", &options.trials.to_string()])
+                .arg("--out")
+                .arg(&out)
+                .current_dir(&ws.root);
+            util::run(&mut cmd)?;
+            let summary = out.join("summary.csv");
+            let text = fs::read_to_string(&summary)
+                .with_context(|| format!("cosim ilc did not write {}", summary.display()))?;
+            let name = format!("{case} {label}");
+            compare.arg(format!("{name}={}", out.display()));
+            cases.push((name, parse_summary(&text, &summary)?));
+        }
     }
-    println!("error_l1 per trial, from results/<case>/summary.csv");
+    let plot = ws.root.join("results").join("comparison.png");
+    compare
+        .arg("--plot")
+        .arg(&plot)
+        .args(["--title", "the paper's law (pd) and norm-optimal ILC (n-o)"]);
+    println!("error_l1 per trial, from results/<case>[-norm-optimal]/summary.csv");
+    let cases: Vec<(&str, Vec<TrialErrors>)> =
+        cases.iter().map(|(n, r)| (n.as_str(), r.clone())).collect();
     print!("{}", table(&cases)?);
+    util::run(&mut compare)?;
     Ok(())
 }
 
@@ -226,11 +246,14 @@ mod tests {
             .map(|l| l.split_whitespace().collect())
             .collect();
         let trials: Vec<&str> = lines.iter().map(|l| l[0]).collect();
-        assert_eq!(trials, ["trial", "1", "10", "50", "60", "120", "ratio"]);
-        assert_eq!(lines[4], ["60", "4.1667e-3", "8.3333e-3"]);
-        assert_eq!(lines[5], ["120", "2.0833e-3", "-"]);
         assert_eq!(
-            &lines[6][..5],
+            trials,
+            ["trial", "1", "5", "10", "50", "60", "120", "ratio"]
+        );
+        assert_eq!(lines[5], ["60", "4.1667e-3", "8.3333e-3"]);
+        assert_eq!(lines[6], ["120", "2.0833e-3", "-"]);
+        assert_eq!(
+            &lines[7][..5],
             ["ratio", "8.333e-3", "(1/120)", "1.667e-2", "(1/60)"]
         );
         let err = table(&[("c", rows(3, 1.0)[1..].to_vec())]).unwrap_err();

@@ -7,6 +7,7 @@
 //! process exits with status 1; a run of `cosim ilc` stopped by SIGINT/SIGTERM after a
 //! completed trial exits with status 130.
 
+mod compare;
 mod ilc;
 mod inspect;
 mod run;
@@ -36,6 +37,8 @@ enum Command {
     Simulate(simulate::SimulateArgs),
     /// Run an iterative-learning-control experiment on the TwoLinkArm plant FMU.
     Ilc(ilc::IlcArgs),
+    /// Compare the learning curves of several `cosim ilc` results (table and plot).
+    Compare(compare::CompareArgs),
     /// Run one ILC experiment per parameter set (grid or Monte Carlo) in parallel.
     Sweep(sweep::SweepArgs),
     /// Join the shards of a sweep (`cosim sweep --shard K/N`) into one result.
@@ -60,6 +63,7 @@ pub fn run(cli: Cli, laws: &Laws) -> anyhow::Result<Outcome> {
         Command::Inspect(args) => inspect::run(&args).map(|()| Outcome::Done),
         Command::Simulate(args) => simulate::run(&args).map(|()| Outcome::Done),
         Command::Ilc(args) => ilc::run(&args, laws),
+        Command::Compare(args) => compare::run(&args).map(|()| Outcome::Done),
         Command::Sweep(args) => sweep::run(&args, laws).map(|()| Outcome::Done),
         Command::SweepMerge(args) => sweep::merge(&args).map(|()| Outcome::Done),
         Command::Run(args) => run::run(&args).map(|()| Outcome::Done),

@@ -92,30 +92,50 @@ impl TrialSignal {
 /// Plots error_l1 against trial number on a logarithmic y axis into `path`. Non-positive
 /// values (which a log axis cannot show) are left out.
 pub fn plot_error_vs_trial(path: &Path, rows: &[SummaryRow], title: &str) -> Result<(), String> {
-    draw_error_vs_trial(path, rows, title, font_available())
+    draw_error_vs_trial(path, &[("", rows)], title, font_available())
 }
 
-/// [`plot_error_vs_trial`], with text (caption, labels) only if `text`.
+/// Plots the learning curves of several experiments into one figure (log scale), each a
+/// line labelled by its name in a legend: the comparison of learning laws.
+pub fn plot_error_vs_trial_compared(
+    path: &Path,
+    series: &[(&str, &[SummaryRow])],
+    title: &str,
+) -> Result<(), String> {
+    draw_error_vs_trial(path, series, title, font_available())
+}
+
+/// [`plot_error_vs_trial_compared`], with text (caption, labels, legend) only if `text`; a
+/// single series with an empty name gets no legend.
 fn draw_error_vs_trial(
     path: &Path,
-    rows: &[SummaryRow],
+    series: &[(&str, &[SummaryRow])],
     title: &str,
     text: bool,
 ) -> Result<(), String> {
-    let points: Vec<(f64, f64)> = rows
+    let lines: Vec<(&str, Vec<(f64, f64)>)> = series
         .iter()
-        .filter(|r| r.error_l1 > 0.0 && r.error_l1.is_finite())
-        .map(|r| (r.trial as f64, r.error_l1))
+        .map(|(name, rows)| {
+            let points = rows
+                .iter()
+                .filter(|r| r.error_l1 > 0.0 && r.error_l1.is_finite())
+                .map(|r| (r.trial as f64, r.error_l1))
+                .collect();
+            (*name, points)
+        })
         .collect();
-    if points.is_empty() {
+    if lines.iter().all(|(_, points)| points.is_empty()) {
         return Err(format!(
             "no positive error_l1 to plot into {}",
             path.display()
         ));
     }
     render(path, |root| {
-        let (lo, hi) = bounds(points.iter().map(|p| p.1));
-        let last = points.last().map_or(1.0, |p| p.0).max(2.0);
+        let (lo, hi) = bounds(lines.iter().flat_map(|(_, p)| p.iter().map(|p| p.1)));
+        let last = lines
+            .iter()
+            .filter_map(|(_, p)| p.last().map(|p| p.0))
+            .fold(2.0, f64::max);
         let mut builder = ChartBuilder::on(root);
         builder.margin(20);
         if text {
@@ -138,16 +158,37 @@ fn draw_error_vs_trial(
             mesh.x_labels(0).y_labels(0);
         }
         mesh.draw().map_err(|e| e.to_string())?;
-        let colour = COLOURS[5];
-        chart
-            .draw_series(LineSeries::new(
-                points.iter().copied(),
-                colour.stroke_width(2),
-            ))
-            .map_err(|e| e.to_string())?;
-        if points.len() <= 200 {
+        let single = lines.len() == 1;
+        for (i, (name, points)) in lines.iter().enumerate() {
+            let colour = if single {
+                COLOURS[5]
+            } else {
+                COLOURS[i % COLOURS.len()]
+            };
+            let drawn = chart
+                .draw_series(LineSeries::new(
+                    points.iter().copied(),
+                    colour.stroke_width(2),
+                ))
+                .map_err(|e| e.to_string())?;
+            if !name.is_empty() {
+                drawn.label(*name).legend(move |(x, y)| {
+                    PathElement::new([(x, y), (x + 20, y)], colour.stroke_width(2))
+                });
+            }
+            if points.len() <= 200 {
+                chart
+                    .draw_series(points.iter().map(|&p| Circle::new(p, 3, colour.filled())))
+                    .map_err(|e| e.to_string())?;
+            }
+        }
+        if text && !(single && lines[0].0.is_empty()) {
             chart
-                .draw_series(points.iter().map(|&p| Circle::new(p, 3, colour.filled())))
+                .configure_series_labels()
+                .background_style(WHITE.mix(0.8))
+                .border_style(BLACK)
+                .label_font((FAMILY, 16))
+                .draw()
                 .map_err(|e| e.to_string())?;
         }
         Ok(())
@@ -344,7 +385,7 @@ mod tests {
             error_rms: vec![0.01, 0.02],
         }];
         let curve = dir.path().join("error_vs_trial.png");
-        draw_error_vs_trial(&curve, &rows, "no text", false).unwrap();
+        draw_error_vs_trial(&curve, &[("", &rows)], "no text", false).unwrap();
         let errors = dir.path().join("errors.png");
         let samples = vec![(1, series(0.1))];
         draw_trial_samples(&errors, &samples, TrialSignal::Error, "no text", false).unwrap();
