@@ -52,6 +52,22 @@ fn s(p: &Path) -> &str {
     p.to_str().unwrap()
 }
 
+/// `cosim ilc --law norm-optimal` on `fmu` and `trajectory` for `trials` into `out`, with
+/// `extra` arguments.
+fn norm_optimal(fmu: &Path, trajectory: &Path, trials: &str, out: &Path, extra: &[&str]) -> Output {
+    let mut args = vec![
+        "ilc",
+        "--fmu",
+        s(fmu),
+        "--law",
+        "norm-optimal",
+        "--trajectory",
+    ];
+    args.extend([s(trajectory), "--trials", trials, "--out", s(out)]);
+    args.extend(extra);
+    cosim(&args)
+}
+
 #[test]
 fn a_resumed_run_equals_an_uninterrupted_one_bit_for_bit() {
     let Some(fmu) = artifact("ILCOSIM_FMU") else {
@@ -62,26 +78,7 @@ fn a_resumed_run_equals_an_uninterrupted_one_bit_for_bit() {
     let (whole, parts) = (dir.path().join("whole"), dir.path().join("parts"));
     // G is built after trials 1, 2 and 6 and r lowered at 6: resuming after trial 4 must
     // rebuild the G of trial 2 and then follow the schedule.
-    let base = |out: &Path, trials: &str| {
-        vec![
-            "ilc".to_owned(),
-            "--fmu".into(),
-            s(&fmu).into(),
-            "--law".into(),
-            "norm-optimal".into(),
-            "--trajectory".into(),
-            s(&trajectory).into(),
-            "--trials".into(),
-            trials.into(),
-            "--out".into(),
-            s(out).into(),
-        ]
-    };
-    let run = |args: Vec<String>| {
-        let refs: Vec<&str> = args.iter().map(String::as_str).collect();
-        cosim(&refs)
-    };
-    let uninterrupted = run(base(&whole, "8"));
+    let uninterrupted = norm_optimal(&fmu, &trajectory, "8", &whole, &[]);
     let stdout = String::from_utf8_lossy(&uninterrupted.stdout);
     for trial in [1, 2, 6] {
         assert!(
@@ -89,10 +86,9 @@ fn a_resumed_run_equals_an_uninterrupted_one_bit_for_bit() {
             "{stdout}"
         );
     }
-    run(base(&parts, "4"));
-    let mut resumed = base(&parts, "8");
-    resumed.extend(["--memory".into(), s(&parts.join("memory.json")).into()]);
-    run(resumed);
+    norm_optimal(&fmu, &trajectory, "4", &parts, &[]);
+    let memory = parts.join("memory.json");
+    norm_optimal(&fmu, &trajectory, "8", &parts, &["--memory", s(&memory)]);
     for file in ["summary.csv", "memory.json"] {
         let (a, b) = (
             std::fs::read(whole.join(file)).unwrap(),
@@ -131,23 +127,8 @@ fn noise_runs_are_reproducible_by_seed() {
     let trajectory = short_trajectory(dir.path());
     let run = |name: &str, seed: &str| {
         let out = dir.path().join(name);
-        cosim(&[
-            "ilc",
-            "--fmu",
-            s(&fmu),
-            "--law",
-            "norm-optimal",
-            "--trajectory",
-            s(&trajectory),
-            "--trials",
-            "3",
-            "--noise",
-            "1e-4,1e-3",
-            "--noise-seed",
-            seed,
-            "--out",
-            s(&out),
-        ]);
+        let noise = ["--noise", "1e-4,1e-3", "--noise-seed", seed];
+        norm_optimal(&fmu, &trajectory, "3", &out, &noise);
         std::fs::read_to_string(out.join("summary.csv")).unwrap()
     };
     let (a, b, c) = (run("a", "5"), run("b", "5"), run("c", "6"));
