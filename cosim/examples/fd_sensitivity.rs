@@ -4,9 +4,12 @@
 //!
 //! ```text
 //! cargo run --release -p cosim --example fd_sensitivity -- FMU FRICTION [MEMORY.json]
+//! cargo run --release -p cosim --example fd_sensitivity -- FMU FRICTION --timing
 //! ```
 //!
-//! G is linearised about v = 0 (trial 1), or about the feedforward of MEMORY.json.
+//! G is linearised about v = 0 (trial 1), or about the feedforward of MEMORY.json. With
+//! `--timing` only the build times are measured (`cargo xtask bench` runs that), and the
+//! last line reads `g_build_s ONE ALL WORKERS` for the bench's table.
 
 use controller::{IlcSettings, PaperTrajectory, TrialMemory};
 use cosim::importer::Fmu;
@@ -31,7 +34,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         step: 1e-3,
         restart: Restart::RestoreState,
     };
-    let about = match rest.first() {
+    let timing = rest.first().is_some_and(|a| a == "--timing");
+    let about = match rest.first().filter(|_| !timing) {
         Some(path) => TrialMemory::load(path.as_ref())?.feedforward_all().to_vec(),
         None => vec![vec![0.0; 1001]; 2],
     };
@@ -47,19 +51,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         Ok::<_, Box<dyn std::error::Error>>((lin.sensitivity.matrix().clone(), lin.elapsed))
     };
     let relative = |a: &DMatrix<f64>, b: &DMatrix<f64>| (a - b).norm() / b.norm();
-    let (reference, _) = build(1e-4, Difference::Central, all)?;
-    println!("reference: central δ = 1e-4; relative error ‖G − G_ref‖_F / ‖G_ref‖_F");
-    println!("{:>8}  {:>12}  {:>12}", "δ", "forward", "central");
-    for delta in [1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7] {
-        let (forward, _) = build(delta, Difference::Forward, all)?;
-        let (central, _) = build(delta, Difference::Central, all)?;
-        println!(
-            "{delta:>8.0e}  {:>12.3e}  {:>12.3e}",
-            relative(&forward, &reference),
-            relative(&central, &reference)
-        );
+    // Build time: alternating 1 worker / all workers, 3 pairs, medians (below).
+    if !timing {
+        delta_table(&build, &relative, all)?;
     }
-    // Build time: alternating 1 worker / all workers, 3 pairs, medians.
     let (mut one, mut many) = (Vec::new(), Vec::new());
     for _ in 0..3 {
         one.push(build(1e-4, Difference::Forward, 1)?.1.as_secs_f64());
@@ -74,5 +69,34 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "G build (forward, δ = 1e-4): 1 worker {t1:.3} s, {all} workers {tn:.3} s, ratio {:.2}",
         t1 / tn
     );
+    println!("g_build_s {t1} {tn} {all}");
+    Ok(())
+}
+
+type Build<'a> = dyn Fn(
+        f64,
+        Difference,
+        usize,
+    ) -> Result<(DMatrix<f64>, std::time::Duration), Box<dyn std::error::Error>>
+    + 'a;
+
+/// Prints G's relative error against δ, forward and central.
+fn delta_table(
+    build: &Build<'_>,
+    relative: &dyn Fn(&DMatrix<f64>, &DMatrix<f64>) -> f64,
+    all: usize,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let (reference, _) = build(1e-4, Difference::Central, all)?;
+    println!("reference: central δ = 1e-4; relative error ‖G − G_ref‖_F / ‖G_ref‖_F");
+    println!("{:>8}  {:>12}  {:>12}", "δ", "forward", "central");
+    for delta in [1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7] {
+        let (forward, _) = build(delta, Difference::Forward, all)?;
+        let (central, _) = build(delta, Difference::Central, all)?;
+        println!(
+            "{delta:>8.0e}  {:>12.3e}  {:>12.3e}",
+            relative(&forward, &reference),
+            relative(&central, &reference)
+        );
+    }
     Ok(())
 }

@@ -15,7 +15,9 @@
 //!    equations (`fmpy.txt`);
 //! 4. `cosim sweep` (release build) on 1 worker and on all cores in alternating pairs, timed
 //!    by the sweep itself (its `ran N sets in T s ...; peak RSS K kB` line) and checked to
-//!    give the same `sweep.csv`; ratio 5 is the median of the pair ratios.
+//!    give the same `sweep.csv`; ratio 5 is the median of the pair ratios;
+//! 5. the `fd_sensitivity` example of cosim with `--timing`: one build of norm-optimal ILC's
+//!    sensitivity G on 1 worker and on all cores, 3 alternating pairs (row 8).
 //!
 //! Then prints the table of medians and ratios against the targets and writes it to
 //! `<target>/bench/table.txt`. `--quick` shortens every measurement (criterion: 0.5 s warm-up,
@@ -160,6 +162,57 @@ fn sweep(cosim: &Path, fmu: &Path, out: &Path, jobs: usize) -> Result<SweepRun> 
         csv: std::fs::read_to_string(&csv)
             .with_context(|| format!("cannot read {}", csv.display()))?,
     })
+}
+
+/// Row 8: one build of norm-optimal ILC's sensitivity G (1 s / 1 ms stribeck trial, forward
+/// differences) on 1 worker and on all, 3 alternating pairs, by the `fd_sensitivity` example
+/// (docs/learning.md); the target is the 2 s on all workers.
+fn g_build_row(ws: &Workspace, fmu: &Path, t: &mut String) -> Result<()> {
+    util::run(&mut ws.cargo([
+        "build",
+        "--release",
+        "-p",
+        "cosim",
+        "--example",
+        "fd_sensitivity",
+    ]))?;
+    let example = ws.release_dir().join("examples").join("fd_sensitivity");
+    let mut cmd = Command::new(&example);
+    cmd.arg(fmu).args(["stribeck", "--timing"]);
+    let line = util::describe(&cmd);
+    eprintln!("+ {line}");
+    let output = cmd
+        .output()
+        .with_context(|| format!("cannot start `{line}`"))?;
+    if !output.status.success() {
+        bail!(
+            "`{line}` failed: {}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+    }
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    let figures: Vec<f64> = stdout
+        .lines()
+        .find_map(|l| l.strip_prefix("g_build_s "))
+        .map(|rest| {
+            rest.split_whitespace()
+                .filter_map(|f| f.parse().ok())
+                .collect()
+        })
+        .unwrap_or_default();
+    let [one, all, workers] = figures[..] else {
+        bail!("`{line}` printed no `g_build_s ONE ALL WORKERS` line: {stdout}");
+    };
+    row(
+        t,
+        &format!("8 G build (norm-optimal), 1 worker / {workers} workers"),
+        format!("{all:.3} s"),
+        format!("{one:.3} s"),
+        one / all,
+        "<= 2 s",
+        verdict(all, 2.0, true),
+    );
+    Ok(())
 }
 
 /// The median of `values` (not empty).
@@ -503,6 +556,7 @@ pub fn run(ws: &Workspace, options: Options) -> Result<()> {
         file_cosim - simulate_cosim,
         file_py - simulate_py
     );
+    g_build_row(ws, &fmu, &mut t)?;
     print!("{t}");
     util::write_atomic(&out.join("table.txt"), t.as_bytes())?;
     eprintln!(
