@@ -37,3 +37,20 @@ for f in coulomb-viscous stribeck; do
         run "$f-pd-q$q" --friction "$f" --law pd --q-filter "$q"
     done
 done
+# Norm-optimal with a decaying update gain under noise, and the paper's law at 400 Hz.
+for f in coulomb-viscous stribeck; do
+    for n in 1e-5 1e-4; do
+        run "$f-norm-optimal-decay0.3-noise$n" --friction "$f" --law norm-optimal \
+            --law-param decay=0.3 --noise "$n"
+    done
+    run "$f-pd-q400" --friction "$f" --law pd --q-filter 400
+done
+TRIALS=100 run stribeck-norm-optimal-decay1-noise1e-4 --friction stribeck --law norm-optimal \
+    --law-param decay=1 --noise 1e-4
+# What a decaying gain costs without noise (100 trials).
+for f in coulomb-viscous stribeck; do
+    for d in 0.3 1; do
+        TRIALS=100 run "$f-norm-optimal-decay$d" --friction "$f" --law norm-optimal \
+            --law-param decay="$d"
+    done
+done
