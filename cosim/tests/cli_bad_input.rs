@@ -124,7 +124,7 @@ fn bad_numbers_are_named() {
         ),
         (
             &["ilc", "--law", "pid"],
-            "unknown learning law `pid` (known: pd, p, d, current-iteration)",
+            "unknown learning law `pid` (known: pd, p, d, current-iteration, norm-optimal)",
         ),
         (
             &["ilc", "--law-param", "gamma"],

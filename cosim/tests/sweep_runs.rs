@@ -277,7 +277,8 @@ fn unknown_laws_and_law_parameters_are_refused_by_name() {
     };
     let e = refusal("pid", &[]);
     assert!(
-        e.contains("--law pid") && e.contains("known: pd, p, d, current-iteration, scaled"),
+        e.contains("--law pid")
+            && e.contains("known: pd, p, d, current-iteration, norm-optimal, scaled"),
         "{e}"
     );
     let e = refusal("scaled", &[("gamma", 1.0)]);

@@ -8,8 +8,8 @@ use super::spec::{ParamSpec, SweepError};
 use super::target::Target;
 use crate::importer::Fmu;
 use crate::master::{
-    arm_experiment_with_law, law_params, set_law_param, ArmIlcConfig, Friction, LawSpec, Laws,
-    Restart,
+    arm_experiment_with_law, arm_sensitivity_model, law_params, set_law_param, ArmIlcConfig,
+    FiniteDifference, Friction, LawSpec, Laws, Restart,
 };
 use controller::{grid_steps, IlcSettings, PaperTrajectory, Trajectory};
 use rayon::prelude::*;
@@ -184,7 +184,19 @@ impl SweepPlan {
         let law = build_law(laws, &self.run, &config.settings).map_err(anyhow::Error::msg)?;
         let name = format!("set{index}");
         let trajectory = self.trajectory.clone();
-        let mut experiment = arm_experiment_with_law(fmu, &name, trajectory, &config, law, None)?;
+        let needs_model = law.needs_sensitivity();
+        let mut experiment =
+            arm_experiment_with_law(fmu, &name, trajectory.clone(), &config, law, None)?;
+        if needs_model {
+            // The sets already run in parallel: one worker per set's G, the set's own plant
+            // (with its swept parameters) as the model.
+            let method = FiniteDifference {
+                workers: 1,
+                ..FiniteDifference::default()
+            };
+            let model = arm_sensitivity_model(fmu, trajectory, &config, &[], method)?;
+            experiment = experiment.with_model(model);
+        }
         // A non-finite error (a diverged plant) ends the set as a failure: the table holds
         // finite numbers only, which is what lets `sweep-merge` refuse an edited `NaN`.
         let stop = AtomicBool::new(false);

@@ -153,7 +153,7 @@ fn bad_law_selections_are_named() {
     };
     fails(
         &["--law", "pid"],
-        "unknown learning law `pid` (known: pd, p, d, current-iteration, forgetting)",
+        "unknown learning law `pid` (known: pd, p, d, current-iteration, norm-optimal, forgetting)",
     );
     fails(
         &["--law", "forgetting"],
