@@ -22,7 +22,9 @@
 //!    times the trials alone), in alternating pairs, checked to end with the same error_l1
 //!    bit for bit: ratio 8; and `cosim ilc --q-filter 50` with 1000 and 2000 trials in
 //!    alternating pairs: ratio 9, the growth (the Q-filter keeps the law from diverging).
-//!    `--only ilc` runs only these rows.
+//!    `--only ilc` runs only these rows;
+//! 6. the `fd_sensitivity` example of cosim with `--timing`: one build of norm-optimal ILC's
+//!    sensitivity G on 1 worker and on all cores, 3 alternating pairs (row 10).
 //!
 //! Then prints the table of medians and ratios against the issue's targets and writes it to
 //! `<target>/bench/table.txt`. `--quick` shortens every measurement (criterion: 0.5 s warm-up,
@@ -189,6 +191,57 @@ fn sweep(cosim: &Path, fmu: &Path, out: &Path, jobs: usize) -> Result<SweepRun> 
         csv: std::fs::read_to_string(&csv)
             .with_context(|| format!("cannot read {}", csv.display()))?,
     })
+}
+
+/// Row 10: one build of norm-optimal ILC's sensitivity G (1 s / 1 ms stribeck trial, forward
+/// differences) on 1 worker and on all, 3 alternating pairs, by the `fd_sensitivity` example
+/// (docs/learning.md); the target is the issue's 2 s on all workers.
+fn g_build_row(ws: &Workspace, fmu: &Path, t: &mut String) -> Result<()> {
+    util::run(&mut ws.cargo([
+        "build",
+        "--release",
+        "-p",
+        "cosim",
+        "--example",
+        "fd_sensitivity",
+    ]))?;
+    let example = ws.release_dir().join("examples").join("fd_sensitivity");
+    let mut cmd = Command::new(&example);
+    cmd.arg(fmu).args(["stribeck", "--timing"]);
+    let line = util::describe(&cmd);
+    eprintln!("+ {line}");
+    let output = cmd
+        .output()
+        .with_context(|| format!("cannot start `{line}`"))?;
+    if !output.status.success() {
+        bail!(
+            "`{line}` failed: {}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+    }
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    let figures: Vec<f64> = stdout
+        .lines()
+        .find_map(|l| l.strip_prefix("g_build_s "))
+        .map(|rest| {
+            rest.split_whitespace()
+                .filter_map(|f| f.parse().ok())
+                .collect()
+        })
+        .unwrap_or_default();
+    let [one, all, workers] = figures[..] else {
+        bail!("`{line}` printed no `g_build_s ONE ALL WORKERS` line: {stdout}");
+    };
+    row(
+        t,
+        &format!("10 G build (norm-optimal), 1 worker / {workers} workers"),
+        format!("{all:.3} s"),
+        format!("{one:.3} s"),
+        one / all,
+        "<= 2 s",
+        verdict(all, 2.0, true),
+    );
+    Ok(())
 }
 
 /// The median of `values` (not empty).
@@ -732,10 +785,7 @@ fn ilc_rows(ws: &Workspace, cosim: &Path, fmu: &Path, out: &Path, t: &mut String
         errors.0,
         errors.1
     );
-    // Rows 10 and 11 (issue 20) go here, with the norm-optimal law that another branch
-    // builds: its model build and update on 1 and on all workers (in pairs, as row 5), and
-    // the isolated FMU's cost per step.
-    Ok(())
+    g_build_row(ws, fmu, t)
 }
 
 #[cfg(test)]

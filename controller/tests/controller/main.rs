@@ -4,5 +4,6 @@ mod convergence;
 mod ilc;
 mod laws;
 mod memory;
+mod norm_optimal;
 mod qfilter;
 mod trajectory;

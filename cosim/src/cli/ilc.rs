@@ -12,16 +12,17 @@
 //! appended with one write, so nothing is left half-written, and what the last sync did not
 //! cover is in the page cache).
 
-use super::values::{at_least_one, law_param, non_negative, positive};
+use super::values::{at_least_one, finite, law_param, non_negative, positive};
 use anyhow::Context;
 use clap::Args;
 use controller::{CsvTrajectory, IlcSettings, PaperTrajectory, Trajectory, TrialMemory};
 use cosim::export::ControllerExport;
 use cosim::master::{
-    arm_experiment_with_law, set_law_param, ArmIlcConfig, Friction, LawSpec, Laws, Restart,
-    TrialOutcome,
+    arm_experiment_with_law, arm_sensitivity_model, set_law_param, ArmIlcConfig, Difference,
+    FiniteDifference, Friction, LawSpec, Laws, MeasurementNoise, Restart, TrialOutcome,
 };
 use cosim::output::{is_sampled_trial, ResultsDir, SummaryRow};
+use cosim::sweep::Target;
 use fmi_import::Fmu;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::collections::BTreeMap;
@@ -58,6 +59,38 @@ pub struct IlcArgs {
     /// Recorded in the memory as `law.NAME`.
     #[arg(long = "law-param", value_name = "NAME=VALUE", value_parser = law_param)]
     law_params: Vec<(String, f64)>,
+    /// A controller gain as `cosim sweep --param ilc.*` names it (repeatable): `kp`, `kv`,
+    /// `learning_gain`, `lambda` for every joint, `kp1`, `lambda2`, ... for one (1-based).
+    /// Default: the paper's, L = 6, Λ = 7/3, Kp = 2 Kv = diag(160, 80).
+    #[arg(long = "gain", value_name = "NAME=VALUE", value_parser = law_param)]
+    gains: Vec<(String, f64)>,
+    /// The model FMU a model-based law (norm-optimal) differentiates (default: the plant
+    /// FMU). It is set up like the plant: friction model, initial state, --param, then
+    /// --model-param.
+    #[arg(long = "model-fmu", value_name = "FMU")]
+    model_fmu: Option<PathBuf>,
+    /// A parameter of the model only (repeatable), applied after --param: the learner's
+    /// model then differs from the plant it controls.
+    #[arg(long = "model-param", value_name = "NAME=VALUE")]
+    model_params: Vec<String>,
+    /// Perturbation δ [N·m] of the finite differences of the model (docs/learning.md).
+    #[arg(long = "fd-delta", value_name = "DELTA", default_value = "1e-4", value_parser = positive)]
+    fd_delta: f64,
+    /// Finite differences of the model: forward or central.
+    #[arg(long = "fd-difference", value_name = "KIND", default_value = "forward",
+          value_parser = |s: &str| s.parse::<Difference>())]
+    fd_difference: Difference,
+    /// Worker threads (one model instance each) for the sensitivity (default: one per core).
+    #[arg(long = "workers", value_name = "N", value_parser = at_least_one)]
+    workers: Option<u64>,
+    /// Seeded zero-mean Gaussian noise on the measured q [rad] (and q̇ [rad/s]) that the
+    /// feedback and the learning law see: SIGMA or SIGMA,SIGMA_DQ (default SIGMA_DQ = 0).
+    /// summary.csv keeps the true error; the measured one is printed.
+    #[arg(long, value_name = "SIGMA[,SIGMA_DQ]", value_parser = noise_levels)]
+    noise: Option<(f64, f64)>,
+    /// Seed of --noise.
+    #[arg(long = "noise-seed", value_name = "S", default_value = "1")]
+    noise_seed: u64,
     /// Zero-phase low-pass Q-filter on the memory update, cut-off in Hz (default: none).
     #[arg(long = "q-filter", value_name = "HZ", value_parser = positive)]
     q_filter: Option<f64>,
@@ -142,6 +175,14 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
         q_filter_hz: args.q_filter,
         ..IlcSettings::paper()
     };
+    let fmu =
+        Fmu::open(&args.fmu).with_context(|| format!("cannot open FMU {}", args.fmu.display()))?;
+    for (name, value) in &args.gains {
+        let target = Target::resolve(&format!("ilc.{name}"), &fmu, n)
+            .map_err(|e| anyhow::anyhow!("--gain {name}: {e}"))?;
+        let mut ignored = Vec::new();
+        target.apply(*value, &mut settings, &mut ignored);
+    }
     let law_params: BTreeMap<String, f64> = args.law_params.iter().cloned().collect();
     for (name, &value) in &law_params {
         set_law_param(&mut settings, name, value);
@@ -152,6 +193,45 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
         step: args.step,
         params: &law_params,
     })?;
+    let model_fmu = match &args.model_fmu {
+        Some(path) => Some(
+            Fmu::open(path)
+                .with_context(|| format!("cannot open the model FMU {}", path.display()))?,
+        ),
+        None => None,
+    };
+    let method = FiniteDifference {
+        delta: args.fd_delta,
+        difference: args.fd_difference,
+        workers: args
+            .workers
+            .map_or(FiniteDifference::default().workers, |w| w as usize),
+    };
+    if law.needs_sensitivity() {
+        record_model(
+            &mut settings,
+            model_fmu.as_ref(),
+            &fmu,
+            &args.model_params,
+            method,
+        )?;
+    } else if model_fmu.is_some() || !args.model_params.is_empty() {
+        anyhow::bail!(
+            "--model-fmu and --model-param are for a law that learns from a model \
+             (norm-optimal); `{}` uses none",
+            args.law
+        );
+    }
+    let noise = args
+        .noise
+        .map(|(q, dq)| MeasurementNoise::new(q, dq, args.noise_seed))
+        .transpose()?;
+    if let Some(noise) = &noise {
+        let extra = &mut settings.extra;
+        extra.insert("noise.sigma_q".into(), noise.sigma_q().to_string());
+        extra.insert("noise.sigma_dq".into(), noise.sigma_dq().to_string());
+        extra.insert("noise.seed".into(), noise.seed().to_string());
+    }
     let config = ArmIlcConfig {
         friction: args.friction.clone(),
         parameters: args.params.clone(),
@@ -182,12 +262,26 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
             )
         })
         .transpose()?;
-    let fmu =
-        Fmu::open(&args.fmu).with_context(|| format!("cannot open FMU {}", args.fmu.display()))?;
     let resumed = memory.as_ref().map(TrialMemory::trials);
-    let experiment = arm_experiment_with_law(&fmu, "plant", trajectory, &config, law, memory);
+    let needs_model = law.needs_sensitivity();
+    let experiment =
+        arm_experiment_with_law(&fmu, "plant", trajectory.clone(), &config, law, memory);
     let mut experiment = experiment
         .with_context(|| format!("cannot set up the ILC experiment on {}", args.fmu.display()))?;
+    if needs_model {
+        let model = arm_sensitivity_model(
+            model_fmu.as_ref().unwrap_or(&fmu),
+            trajectory,
+            &config,
+            &args.model_params,
+            method,
+        )
+        .context("cannot set up the model for the sensitivity")?;
+        experiment = experiment.with_model(model);
+    }
+    if let Some(noise) = noise {
+        experiment = experiment.with_noise(noise)?;
+    }
     if let Some(note) = resume.as_ref().and_then(|p| p.recovered()) {
         eprintln!("{note}");
     }
@@ -205,6 +299,8 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
     let stop = super::signals::stop_flag();
     let bar = progress(args.trials, done.min(args.trials));
     let last = args.trials;
+    let mut measured = Vec::new();
+    let mut growth = GrowthWarning::default();
     let started = Instant::now();
     let run = experiment.run(last, &stop, |outcome: &TrialOutcome<'_>| {
         let row = SummaryRow {
@@ -216,6 +312,24 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
         let sampled = is_sampled_trial(outcome.trial, last);
         let samples = sampled.then_some((outcome.record, outcome.measured));
         results.record_trial(row, samples, outcome.memory)?;
+        if let Some(m) = &outcome.measured_metrics {
+            measured.push((outcome.trial, m.error_l1));
+        }
+        if let Some(warning) = growth.check(results.rows()) {
+            bar.suspend(|| log::warn!("{warning}"));
+        }
+        if let Some(build) = outcome.linearisation {
+            bar.suspend(|| {
+                println!(
+                    "trial {}: G built about this trial in {:.3} s ({} workers); update with \
+                     factorisation {:.3} s",
+                    outcome.trial,
+                    build.as_secs_f64(),
+                    method.workers,
+                    outcome.update.as_secs_f64()
+                )
+            });
+        }
         bar.set_position(outcome.trial);
         bar.set_message(format!("error_l1 {:.3e}", outcome.metrics.error_l1));
         Ok::<(), cosim::output::ResultsError>(())
@@ -238,6 +352,12 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
         log::warn!("{problem}");
     }
     print_summary(results.rows(), results.dir());
+    if let (Some(first), Some(last)) = (measured.first(), measured.last()) {
+        println!(
+            "measured error_l1 (the noisy q the controller saw): trial {} {:.4e}, trial {} {:.4e}",
+            first.0, first.1, last.0, last.1
+        );
+    }
     if let Some(export) = &export {
         let memory = experiment.last_trial_memory().ok_or_else(|| {
             anyhow::anyhow!(
@@ -264,6 +384,80 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
         return Ok(super::Outcome::Interrupted);
     }
     Ok(super::Outcome::Done)
+}
+
+/// `SIGMA` or `SIGMA,SIGMA_DQ`, each finite and ≥ 0.
+fn noise_levels(text: &str) -> Result<(f64, f64), String> {
+    let level = |t: &str| {
+        let v = finite(t)?;
+        if v >= 0.0 {
+            Ok(v)
+        } else {
+            Err(format!("noise level `{t}` must be >= 0"))
+        }
+    };
+    match text.split_once(',') {
+        Some((q, dq)) => Ok((level(q)?, level(dq)?)),
+        None => Ok((level(text)?, 0.0)),
+    }
+}
+
+/// Warns, once per run, when error_l1 has grown to more than twice its minimum so far.
+#[derive(Debug, Default)]
+struct GrowthWarning {
+    warned: bool,
+}
+
+impl GrowthWarning {
+    /// The warning for the last of `rows`, if it is the first trial whose error_l1 exceeds
+    /// twice the smallest before it.
+    fn check(&mut self, rows: &[SummaryRow]) -> Option<String> {
+        let (last, before) = rows.split_last()?;
+        let best = before
+            .iter()
+            .min_by(|a, b| a.error_l1.total_cmp(&b.error_l1))?;
+        if self.warned || last.error_l1 <= 2.0 * best.error_l1 {
+            return None;
+        }
+        self.warned = true;
+        Some(format!(
+            "error_l1 of trial {} ({:.3e}) is more than twice its minimum ({:.3e} at trial {}): \
+             the learning is not stable in the long run (a --q-filter, or for norm-optimal a \
+             decay, keeps it down; docs/learning.md)",
+            last.trial, last.error_l1, best.error_l1, best.trial
+        ))
+    }
+}
+
+/// Records the model a model-based law differentiates in the memory settings: its source
+/// (`plant`, or the model FMU's name and GUID), each --model-param as parsed, and δ and the
+/// difference, so that a resume with another model is refused by name.
+fn record_model(
+    settings: &mut IlcSettings,
+    model_fmu: Option<&Fmu>,
+    plant: &Fmu,
+    model_params: &[String],
+    method: FiniteDifference,
+) -> anyhow::Result<()> {
+    let extra = &mut settings.extra;
+    let source = match model_fmu {
+        Some(m) => {
+            let md = m.model_description();
+            format!("{} {}", md.model_name, md.guid)
+        }
+        None => "plant".into(),
+    };
+    extra.insert("model.source".into(), source);
+    for text in model_params {
+        let a = model_fmu
+            .unwrap_or(plant)
+            .parse_assignment(text)
+            .with_context(|| format!("--model-param {text}"))?;
+        extra.insert(format!("model.param.{}", a.name), a.value.to_string());
+    }
+    extra.insert("model.fd_delta".into(), method.delta.to_string());
+    extra.insert("model.fd_difference".into(), method.difference.to_string());
+    Ok(())
 }
 
 /// Prints error_l1 at trials 1, 10, 50, 100, 200, 400 and the last, and the reduction ratio.
@@ -349,5 +543,29 @@ mod tests {
             super::timing(1000, Duration::from_millis(934)),
             "ilc: ran 1000 trials in 0.934 s (0.934 ms per trial)"
         );
+    }
+
+    #[test]
+    fn growth_past_twice_the_minimum_warns_once() {
+        let row = |trial, error_l1| super::SummaryRow {
+            trial,
+            error_l1,
+            error_max: 0.0,
+            error_rms: vec![0.0, 0.0],
+        };
+        let mut growth = super::GrowthWarning::default();
+        let mut rows = vec![row(1, 1.0), row(2, 0.1), row(3, 0.2)];
+        assert_eq!(growth.check(&rows), None, "exactly twice is not more");
+        rows.push(row(4, 0.2000001));
+        let warning = growth.check(&rows).unwrap();
+        assert!(
+            warning.contains("trial 4") && warning.contains("at trial 2"),
+            "{warning}"
+        );
+        rows.push(row(5, 0.5));
+        assert_eq!(growth.check(&rows), None, "once per run");
+        assert_eq!(super::noise_levels("1e-5"), Ok((1e-5, 0.0)));
+        assert_eq!(super::noise_levels("1e-5,2e-3"), Ok((1e-5, 2e-3)));
+        assert!(super::noise_levels("-1").is_err() && super::noise_levels("1,x").is_err());
     }
 }

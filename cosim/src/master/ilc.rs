@@ -22,10 +22,13 @@
 //! How the built-in laws behave on TwoLinkArm.fmu, measured, is in `docs/learning.md`.
 
 use super::error::MasterError;
+use super::noise::MeasurementNoise;
+use super::sensitivity::SensitivityModel;
 use super::slave::Slave;
 use crate::output::trial_csv::Measured;
 use controller::{Controller, IlcController, TrialMemory, TrialMetrics, TrialRecord};
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
 
 /// The results of one completed trial, handed to the `after` hook of
 /// [`IlcExperiment::run`].
@@ -33,14 +36,21 @@ use std::sync::atomic::{AtomicBool, Ordering};
 pub struct TrialOutcome<'a> {
     /// 1-based trial number.
     pub trial: u64,
-    /// Error measures of the trial.
+    /// Error measures of the trial, from the plant's true outputs.
     pub metrics: TrialMetrics,
+    /// Error measures from the noisy measurements the controller saw, with noise on.
+    pub measured_metrics: Option<TrialMetrics>,
     /// e, ė and τ on the grid (N + 1 samples).
     pub record: &'a TrialRecord,
     /// Measured q and q̇ on the grid.
     pub measured: &'a Measured,
     /// The memory after the learning update of this trial (its trial count is `trial`).
     pub memory: &'a TrialMemory,
+    /// Wall time of the sensitivity built about this trial, if the law asked for one.
+    pub linearisation: Option<Duration>,
+    /// Wall time of the learning update (for norm-optimal ILC including a factorisation
+    /// when G or r changed).
+    pub update: Duration,
 }
 
 /// How a call of [`IlcExperiment::run`] ended.
@@ -65,6 +75,10 @@ pub struct IlcExperiment<S: Slave> {
     tau: Vec<f64>,
     /// The memory the last completed trial ran with (before its learning update).
     ran_with: Option<TrialMemory>,
+    /// The model a model-based law is linearised on.
+    model: Option<SensitivityModel>,
+    /// Noise on the measurements, and the record of the true errors it needs.
+    noise: Option<(MeasurementNoise, TrialRecord)>,
 }
 
 impl<S: Slave> IlcExperiment<S> {
@@ -86,9 +100,29 @@ impl<S: Slave> IlcExperiment<S> {
             y: vec![0.0; 2 * n],
             tau: vec![0.0; n],
             ran_with: None,
+            model: None,
+            noise: None,
             slave,
             controller,
         })
+    }
+
+    /// The experiment with `model` to compute the sensitivity a model-based law (e.g.
+    /// norm-optimal ILC) asks for ([`controller::LearningLaw::linearise_about`]).
+    pub fn with_model(mut self, model: SensitivityModel) -> Self {
+        self.model = Some(model);
+        self
+    }
+
+    /// The experiment with `noise` on the q and q̇ the controller and the learning law see.
+    pub fn with_noise(mut self, noise: MeasurementNoise) -> Result<Self, MasterError> {
+        let record = TrialRecord::new(
+            self.tau.len(),
+            self.controller.step_size(),
+            self.controller.steps() + 1,
+        )?;
+        self.noise = Some((noise, record));
+        Ok(self)
     }
 
     /// The controller (its memory holds the trial count and the learned feedforward).
@@ -129,16 +163,25 @@ impl<S: Slave> IlcExperiment<S> {
             }
             let trial = self.controller.memory().trials() + 1;
             self.run_trial(trial)?;
-            let metrics = self.record.metrics();
+            let (metrics, measured_metrics) = match &self.noise {
+                Some((_, truth)) => (truth.metrics(), Some(self.record.metrics())),
+                None => (self.record.metrics(), None),
+            };
             let ran_with = self.controller.memory().clone();
+            let linearisation = self.linearise(trial)?;
+            let started = Instant::now();
             self.controller.learn(&self.record)?;
+            let update = started.elapsed();
             self.ran_with = Some(ran_with);
             let outcome = TrialOutcome {
                 trial,
                 metrics,
+                measured_metrics,
                 record: &self.record,
                 measured: &self.measured,
                 memory: self.controller.memory(),
+                linearisation,
+                update,
             };
             after(&outcome).map_err(|e| MasterError::Persist {
                 trial,
@@ -151,6 +194,25 @@ impl<S: Slave> IlcExperiment<S> {
             total: self.controller.memory().trials(),
             stopped,
         })
+    }
+
+    /// Hands the law the sensitivity about the feedforward it asks for after `trial`, if any;
+    /// returns the build time.
+    fn linearise(&mut self, trial: u64) -> Result<Option<Duration>, MasterError> {
+        let law = self.controller.law();
+        let Some(about) = law.linearise_about(trial, self.controller.memory()) else {
+            return Ok(None);
+        };
+        let model = self.model.as_ref().ok_or_else(|| MasterError::Model {
+            reason: format!(
+                "the learning law `{}` learns from a model's sensitivity, and the experiment \
+                 has no model FMU to differentiate",
+                law.name()
+            ),
+        })?;
+        let linearisation = model.linearise(&about)?;
+        law.set_sensitivity(linearisation.sensitivity)?;
+        Ok(Some(linearisation.elapsed))
     }
 
     /// Runs one trial (see the [module docs](self)) into the record and measured buffers.
@@ -170,6 +232,9 @@ impl<S: Slave> IlcExperiment<S> {
         self.slave.restart().map_err(failed("restart", 0))?;
         self.controller.reset();
         self.record.clear();
+        if let Some((_, truth)) = &mut self.noise {
+            truth.clear();
+        }
         self.measured.clear();
         let trajectory = self.controller.trajectory().clone();
         for k in 0..=steps {
@@ -177,6 +242,11 @@ impl<S: Slave> IlcExperiment<S> {
             self.slave
                 .get_outputs(&mut self.y)
                 .map_err(failed("get_outputs", k))?;
+            if let Some((noise, truth)) = &mut self.noise {
+                let (q, dq) = self.y.split_at(n);
+                truth.push_measured(t, q, dq, &self.tau, &*trajectory)?;
+                noise.apply(trial, k, steps + 1, &mut self.y);
+            }
             let (q, dq) = self.y.split_at(n);
             self.controller.step(k, t, q, dq, &mut self.tau)?;
             self.record

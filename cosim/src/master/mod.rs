@@ -10,12 +10,15 @@ pub mod ilc;
 pub mod input;
 pub mod laws;
 pub mod mixed_refs;
+pub mod noise;
 pub mod recording;
+pub mod sensitivity;
 pub mod simulate;
 mod slave;
 
 pub use arm::{
-    arm_experiment, arm_experiment_with_law, ArmIlcConfig, Friction, FRICTION_PARAMETER,
+    arm_experiment, arm_experiment_with_law, arm_sensitivity_model, ArmIlcConfig, Friction,
+    FRICTION_PARAMETER,
 };
 pub use error::MasterError;
 pub use fmu_slave::{FmuSlave, Restart, SlaveSetup};
@@ -23,6 +26,8 @@ pub use ilc::{IlcExperiment, RunSummary, TrialOutcome};
 pub use input::{InputError, InputTable};
 pub use laws::{law_params, set_law_param, LawError, LawFactory, LawSpec, Laws, LAW_PARAM_PREFIX};
 pub use mixed_refs::MixedRefs;
+pub use noise::MeasurementNoise;
 pub use recording::{recorded_outputs, recorded_variables, Recorded};
+pub use sensitivity::{Difference, FiniteDifference, Linearisation, SensitivityModel};
 pub use simulate::{simulate, SimulationSpec, MAX_STEPS};
 pub use slave::{Slave, SlaveError};

@@ -142,6 +142,20 @@ impl SummaryScan {
     }
 }
 
+/// Reads a whole `summary.csv` written for `n_joints` joints, as [`scan_summary`] does; a
+/// damaged line is an error naming the file and the line.
+pub fn read_summary(path: &Path, n_joints: usize) -> Result<Vec<SummaryRow>, SummaryError> {
+    let scan = scan_summary(path, n_joints)?;
+    match scan.damage {
+        Some((line, reason)) => Err(SummaryError::Malformed {
+            path: path.display().to_string(),
+            line,
+            reason,
+        }),
+        None => Ok(scan.rows),
+    }
+}
+
 /// Reads a `summary.csv` written for `n_joints` joints up to its first damaged line: a line
 /// cut short (no line end), one that is not text (the zeros a crash can leave), a wrong
 /// number of cells, a cell that is not a number, or a trial number out of the order 1, 2, 3,
