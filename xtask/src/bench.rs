@@ -313,8 +313,8 @@ fn standard_rows(
     let rust_bench = |name: &str, args: &[&str]| -> Result<()> {
         let mut cmd = ws.cargo(["bench", "-p", "ilcosim-tests", "--bench", name, "--"]);
         cmd.args(args)
-            .env("ILCOSIM_FMU", &fmu)
-            .env("ILCOSIM_BENCH_OUT", &out);
+            .env("ILCOSIM_FMU", fmu)
+            .env("ILCOSIM_BENCH_OUT", out);
         util::run(&mut cmd)
     };
     rust_bench("fmi_overhead", criterion)?;
@@ -322,7 +322,7 @@ fn standard_rows(
     let mut py = Command::new(&python);
     py.arg(ws.root.join("benches/python/fmpy_trial.py"))
         .arg("--fmu")
-        .arg(&fmu)
+        .arg(fmu)
         .arg("--out")
         .arg(out.join("fmpy.txt"))
         .arg("--rust-solver")
@@ -343,13 +343,8 @@ fn standard_rows(
     let mut one = Vec::new();
     let mut all = Vec::new();
     for r in 0..=SWEEP_PAIRS {
-        one.push(sweep(&cosim, &fmu, &out.join(format!("sweep-1-{r}")), 1)?);
-        all.push(sweep(
-            &cosim,
-            &fmu,
-            &out.join(format!("sweep-n-{r}")),
-            cores,
-        )?);
+        one.push(sweep(cosim, fmu, &out.join(format!("sweep-1-{r}")), 1)?);
+        all.push(sweep(cosim, fmu, &out.join(format!("sweep-n-{r}")), cores)?);
     }
     if let Some(r) = one.iter().chain(&all).find(|r| r.csv != one[0].csv) {
         bail!(

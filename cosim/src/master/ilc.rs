@@ -16,7 +16,7 @@
 //!
 //! The error measures ([`controller::TrialMetrics`]) are computed from the record, then the
 //! learning law updates the memory ([`IlcController::learn`]) and the caller's `after`
-//! hook persists the trial. A stop request (e.g. SIGINT) is honoured after that hook, so a
+//! hook persists the trial (`cosim ilc`: [`crate::output::ResultsDir::record_trial`]). A stop request (e.g. SIGINT) is honoured after that hook, so a
 //! trial is either complete and saved or not counted at all.
 //!
 //! # Measured behaviour on TwoLinkArm.fmu
@@ -39,7 +39,8 @@
 //! (7e-5 at 500, 7.6e-4 at 700, 0.22 at 1000).
 //!
 //! - `--q-filter 50` (zero-phase low-pass on the memory update): error_l1 levels off at
-//!   1.1e-3 by trial 100 and stays there to trial 1000; `--q-filter 20`: 4.2e-3. The filter
+//!   1.1e-3 by trial 100 and stays there (1.123e-3 at trials 1000 and 2000, session 9);
+//!   `--q-filter 20`: 4.2e-3. The filter
 //!   trades a residual error for robustness against the slow high-frequency growth.
 //! - `--law current-iteration` (memory = applied torque − q̈_d + L(ė + Λe)) learns much faster
 //!   (8.7e-4 at trial 10, 1.6e-4 at 50) but diverges without a filter (1.7e-2 at 100, 1.2e2
