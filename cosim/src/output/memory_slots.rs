@@ -120,18 +120,7 @@ pub fn read_latest(path: &Path, base: &TrialMemory) -> Option<TrialMemory> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// A memory of 2 joints on 3 samples after `trials` trials, its feedforward marking them.
-    fn memory(trials: u64) -> TrialMemory {
-        let settings =
-            controller::IlcSettings::paper().memory_settings(&controller::PaperTrajectory::new());
-        let mut memory = TrialMemory::new(settings, 2, 3, 0.5).unwrap();
-        for _ in 0..trials {
-            memory.complete_trial();
-        }
-        memory.feedforward_mut()[1][2] = trials as f64 + 0.1;
-        memory
-    }
+    use crate::output::results::tests::memory;
 
     #[test]
     fn the_newest_whole_slot_moves_the_base_forward() {

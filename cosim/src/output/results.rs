@@ -644,7 +644,7 @@ fn remove_unfinished_writes(dir: &Path) -> Result<(), ResultsError> {
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
 
     #[test]
@@ -658,7 +658,7 @@ mod tests {
     }
 
     /// A memory of 2 joints on 3 samples after `trials` trials, its feedforward marking them.
-    fn memory(trials: u64) -> TrialMemory {
+    pub(in crate::output) fn memory(trials: u64) -> TrialMemory {
         let settings =
             controller::IlcSettings::paper().memory_settings(&controller::PaperTrajectory::new());
         let mut memory = TrialMemory::new(settings, 2, 3, 0.5).unwrap();
