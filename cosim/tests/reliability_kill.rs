@@ -1,16 +1,17 @@
-//! Durability under repeated SIGKILL (issue 7): `cosim ilc` is killed again and again at
-//! pseudo-random instants — during start-up, during trials and during the file writes after
-//! a trial — and restarted each time with the same `--out` and (once one exists) `--memory`.
-//! After every kill the results directory is consistent: `summary.csv` has whole rows for
-//! trials 1..m, `memory.json` loads and holds m or m − 1 trials (the order of the atomic
-//! writes), every trial file is complete, and the count of completed trials (those in the
-//! memory) never goes down from one kill to the next. The run that finally completes leaves exactly the
-//! files of an uninterrupted run (summary and memory byte for byte, so error_l1 bit for bit)
-//! and no temporary files.
+//! Durability under repeated SIGKILL (issues 7 and 20): `cosim ilc` is killed again and
+//! again at pseudo-random instants — during start-up, during trials and during the saving
+//! after a trial — and restarted each time with the same `--out` and (once one exists)
+//! `--memory`. After every kill the results directory is consistent (see
+//! `kill_fixtures::check_consistent`): `summary.csv` has whole rows for trials 1..r, the
+//! memory a resume takes holds r or r − 1 trials (the order of the writes), every trial file
+//! is complete, and the count of completed trials never goes down from one kill to the
+//! next. The run that finally completes leaves exactly the files of an uninterrupted run
+//! (summary and memory byte for byte, so error_l1 bit for bit), no temporary files and no
+//! `memory.slots`.
 //!
-//! `ilc_resume.rs` checks one SIGKILL and one SIGINT; this test checks many kills at
-//! arbitrary points. Needs the plant FMU (`ILCOSIM_FMU`); skipped with a printed reason
-//! without it.
+//! `ilc_resume.rs` checks one SIGKILL and one SIGINT, `ilc_crash_points.rs` kills inside the
+//! syncs and emulates a crash of the OS; this test checks many kills at arbitrary points.
+//! Needs the plant FMU (`ILCOSIM_FMU`); skipped with a printed reason without it.
 
 mod kill_fixtures;
 

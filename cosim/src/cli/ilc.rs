@@ -7,10 +7,10 @@
 //! `summary.csv`. The memory is always saved to `DIR/memory.json` (also when it was loaded
 //! from elsewhere). Every completed trial is saved at once to the page cache, and synced to
 //! the disk after the first trial, then at most every `--sync-interval` seconds, and at the
-//! end (see `cosim::output::results`). The first signal stops the run after the trial in progress has
-//! been saved, and syncs; a second one exits at once (files are replaced atomically or
-//! appended with one write, so nothing is left half-written, and what the last sync did not
-//! cover is in the page cache).
+//! end (see `cosim::output::results`). The first signal stops the run after the trial in
+//! progress has been saved, and syncs; a second one exits at once (files are replaced
+//! atomically or appended with one write, so nothing is left half-written, and what the last
+//! sync did not cover is in the page cache).
 
 use super::values::{at_least_one, law_param, non_negative, positive};
 use anyhow::Context;

@@ -16,8 +16,9 @@
 //!
 //! The error measures ([`controller::TrialMetrics`]) are computed from the record, then the
 //! learning law updates the memory ([`IlcController::learn`]) and the caller's `after`
-//! hook persists the trial (`cosim ilc`: [`crate::output::ResultsDir::record_trial`]). A stop request (e.g. SIGINT) is honoured after that hook, so a
-//! trial is either complete and saved or not counted at all.
+//! hook persists the trial (`cosim ilc`: [`crate::output::ResultsDir::record_trial`]). A
+//! stop request (e.g. SIGINT) is honoured after that hook, so a trial is either complete and
+//! saved or not counted at all.
 //!
 //! # Measured behaviour on TwoLinkArm.fmu
 //!

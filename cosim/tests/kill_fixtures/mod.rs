@@ -26,8 +26,9 @@ pub fn fmu() -> Option<PathBuf> {
 }
 
 /// `cosim ilc --friction stribeck --trials TRIALS` with `extra` arguments into `out`,
-/// resuming from `out/memory.json` when the directory has one; no output. A SIGKILLed run cannot remove the FMU it unpacked: those copies go to the test's
-/// own directory (the parent of `out`) instead of the system's temporary one.
+/// resuming from `out/memory.json` when the directory has one; no output. A SIGKILLed run
+/// cannot remove the FMU it unpacked: those copies go to the test's own directory (the
+/// parent of `out`) instead of the system's temporary one.
 pub fn ilc(fmu: &Path, out: &Path, trials: u64, extra: &[&str]) -> Command {
     let tmp = out.parent().expect("out is inside the test directory");
     let mut cmd = Command::new(env!("CARGO_BIN_EXE_cosim"));
