@@ -57,6 +57,7 @@ mod read;
 pub mod rules;
 mod schema;
 mod structure;
+pub mod units;
 mod validate;
 mod variables;
 mod well_formed;

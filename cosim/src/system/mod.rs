@@ -96,7 +96,6 @@ mod graph;
 mod master;
 mod plan;
 mod run;
-mod units;
 
 pub use error::SystemError;
 pub use master::SystemSlave;
@@ -105,4 +104,4 @@ pub use plan::{
     SystemPlan,
 };
 pub use run::{run, RunOptions, SystemRun};
-pub use units::Conversion;
+pub use model_description::units::Conversion;

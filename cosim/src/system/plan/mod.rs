@@ -15,7 +15,7 @@ use model_description::{
 
 use crate::system::error::SystemError;
 use crate::system::graph::Graph;
-use crate::system::units::{conversion, variable_unit, Conversion, UnitRef};
+use model_description::units::{conversion, variable_unit, Conversion, UnitRef};
 use fmi_import::{parse_value, Assignment, ValueType};
 use ssp::{
     Component, Connection, Connector, ConnectorKind, ConnectorRef, ConnectorType, ParameterValue,

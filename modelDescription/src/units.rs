@@ -2,7 +2,7 @@
 //! between units of the same quantity (FMI 2.0 and SSP 1.0: value in base units =
 //! factor · value + offset).
 
-use model_description::{BaseUnit, ModelDescription, ScalarVariable, SimpleTypeKind, VariableType};
+use crate::{BaseUnit, ModelDescription, ScalarVariable, SimpleTypeKind, VariableType};
 
 /// `target = scale · source + shift`, from one unit to another of the same quantity.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -22,13 +22,16 @@ impl Conversion {
 
 /// A unit as one side knows it: its name and, if available, its definition.
 #[derive(Debug, Clone, PartialEq)]
-pub(crate) struct UnitRef {
+pub struct UnitRef {
+    /// The unit's name.
     pub name: String,
+    /// Its definition in base units, where the side knows one.
     pub base: Option<BaseUnit>,
 }
 
 impl UnitRef {
-    fn describe(&self) -> String {
+    /// The name, with the quantity the definition gives it.
+    pub fn describe(&self) -> String {
         match &self.base {
             Some(base) => format!("'{}' ({})", self.name, dimension(base)),
             None => format!("'{}'", self.name),
@@ -39,7 +42,7 @@ impl UnitRef {
 /// The conversion from `from` to `to`: `None` when values pass unchanged (same name, or the
 /// same definition), an error naming both units when they measure different quantities or
 /// cannot be compared.
-pub(crate) fn conversion(from: &UnitRef, to: &UnitRef) -> Result<Option<Conversion>, String> {
+pub fn conversion(from: &UnitRef, to: &UnitRef) -> Result<Option<Conversion>, String> {
     if from.name == to.name {
         return Ok(None);
     }
@@ -105,7 +108,7 @@ fn dimension(b: &BaseUnit) -> String {
 
 /// The unit of an FMU Real variable (its own, else its declared type's) with the FMU's
 /// definition of it, or `None` for variables without a unit and non-Reals.
-pub(crate) fn variable_unit(md: &ModelDescription, variable: &ScalarVariable) -> Option<UnitRef> {
+pub fn variable_unit(md: &ModelDescription, variable: &ScalarVariable) -> Option<UnitRef> {
     let VariableType::Real(real) = &variable.ty else {
         return None;
     };
