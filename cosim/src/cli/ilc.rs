@@ -162,10 +162,8 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
         q_filter_hz: args.q_filter,
         ..IlcSettings::paper()
     };
-    let fmu =
-        Fmu::open(&args.fmu).with_context(|| format!("cannot open FMU {}", args.fmu.display()))?;
     for (name, value) in &args.gains {
-        let target = Target::resolve(&format!("ilc.{name}"), &fmu, n)
+        let target = Target::resolve_controller(name, n)
             .map_err(|e| anyhow::anyhow!("--gain {name}: {e}"))?;
         let mut ignored = Vec::new();
         target.apply(*value, &mut settings, &mut ignored);
@@ -180,29 +178,7 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
         step: args.step,
         params: &law_params,
     })?;
-    let model_fmu = match &args.model_fmu {
-        Some(path) => Some(
-            Fmu::open(path)
-                .with_context(|| format!("cannot open the model FMU {}", path.display()))?,
-        ),
-        None => None,
-    };
-    let method = FiniteDifference {
-        delta: args.fd_delta,
-        difference: args.fd_difference,
-        workers: args
-            .workers
-            .map_or(FiniteDifference::default().workers, |w| w as usize),
-    };
-    if law.needs_sensitivity() {
-        record_model(
-            &mut settings,
-            model_fmu.as_ref(),
-            &fmu,
-            &args.model_params,
-            method,
-        )?;
-    } else if model_fmu.is_some() || !args.model_params.is_empty() {
+    if !law.needs_sensitivity() && (args.model_fmu.is_some() || !args.model_params.is_empty()) {
         anyhow::bail!(
             "--model-fmu and --model-param are for a law that learns from a model \
              (norm-optimal); `{}` uses none",
@@ -219,13 +195,6 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
         extra.insert("noise.sigma_dq".into(), noise.sigma_dq().to_string());
         extra.insert("noise.seed".into(), noise.seed().to_string());
     }
-    let config = ArmIlcConfig {
-        friction: args.friction,
-        parameters: args.params.clone(),
-        settings,
-        step: args.step,
-        restart: args.restart,
-    };
     let memory = args.memory.as_deref().map(TrialMemory::load).transpose()?;
     let export = args
         .export_controller
@@ -239,6 +208,33 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
             )
         })
         .transpose()?;
+    let fmu =
+        Fmu::open(&args.fmu).with_context(|| format!("cannot open FMU {}", args.fmu.display()))?;
+    let model_fmu = match &args.model_fmu {
+        Some(path) => Some(
+            Fmu::open(path)
+                .with_context(|| format!("cannot open the model FMU {}", path.display()))?,
+        ),
+        None => None,
+    };
+    let method = FiniteDifference {
+        delta: args.fd_delta,
+        difference: args.fd_difference,
+        workers: args
+            .workers
+            .map_or(FiniteDifference::default().workers, |w| w as usize),
+    };
+    if law.needs_sensitivity() {
+        let model = model_fmu.as_ref();
+        record_model(&mut settings, model, &fmu, &args.model_params, method)?;
+    }
+    let config = ArmIlcConfig {
+        friction: args.friction,
+        parameters: args.params.clone(),
+        settings,
+        step: args.step,
+        restart: args.restart,
+    };
     let dir = args
         .out
         .clone()
@@ -292,14 +288,15 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
         if let Some(warning) = growth.check(results.rows()) {
             bar.suspend(|| log::warn!("{warning}"));
         }
-        if let Some(build) = outcome.linearisation {
+        if let Some((build, gram)) = outcome.linearisation {
             bar.suspend(|| {
                 println!(
-                    "trial {}: G built about this trial in {:.3} s ({} workers); update with \
-                     factorisation {:.3} s",
+                    "trial {}: G built about this trial in {:.3} s ({} workers), GᵀG {:.3} s; \
+                     update with factorisation {:.3} s",
                     outcome.trial,
                     build.as_secs_f64(),
                     method.workers,
+                    gram.as_secs_f64(),
                     outcome.update.as_secs_f64()
                 )
             });

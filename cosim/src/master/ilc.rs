@@ -75,8 +75,9 @@ pub struct TrialOutcome<'a> {
     pub measured: &'a Measured,
     /// The memory after the learning update of this trial (its trial count is `trial`).
     pub memory: &'a TrialMemory,
-    /// Wall time of the sensitivity built about this trial, if the law asked for one.
-    pub linearisation: Option<Duration>,
+    /// Wall times of the sensitivity built about this trial, if the law asked for one: the
+    /// finite differences, and the law's preparation of it (its Gram matrix GᵀG).
+    pub linearisation: Option<(Duration, Duration)>,
     /// Wall time of the learning update (for norm-optimal ILC including a factorisation
     /// when G or r changed).
     pub update: Duration,
@@ -226,8 +227,8 @@ impl<S: Slave> IlcExperiment<S> {
     }
 
     /// Hands the law the sensitivity about the feedforward it asks for after `trial`, if any;
-    /// returns the build time.
-    fn linearise(&mut self, trial: u64) -> Result<Option<Duration>, MasterError> {
+    /// returns the times of the differences and of the law's preparation.
+    fn linearise(&mut self, trial: u64) -> Result<Option<(Duration, Duration)>, MasterError> {
         let law = self.controller.law();
         let Some(about) = law.linearise_about(trial, self.controller.memory()) else {
             return Ok(None);
@@ -240,8 +241,9 @@ impl<S: Slave> IlcExperiment<S> {
             ),
         })?;
         let linearisation = model.linearise(&about)?;
+        let started = Instant::now();
         law.set_sensitivity(linearisation.sensitivity)?;
-        Ok(Some(linearisation.elapsed))
+        Ok(Some((linearisation.elapsed, started.elapsed())))
     }
 
     /// Runs one trial (see the [module docs](self)) into the record and measured buffers.

@@ -84,7 +84,7 @@ impl Target {
             }
             return Ok(Self::Law(param.to_owned()));
         }
-        let Some(rest) = name.strip_prefix(PREFIX) else {
+        let Some(controller) = name.strip_prefix(PREFIX) else {
             let variable = fmu.variable(name).map_err(|e| e.to_string())?;
             if variable.as_real().is_none() {
                 return Err(format!("`{name}` is not a Real variable"));
@@ -102,6 +102,13 @@ impl Target {
             }
             return Ok(Self::Plant(name.to_owned()));
         };
+        Self::resolve_controller(controller, joints)
+    }
+
+    /// The target of the controller parameter `rest` (a name after `ilc.`, as `cosim ilc
+    /// --gain` takes it) for a controller of `joints` joints.
+    pub fn resolve_controller(rest: &str, joints: usize) -> Result<Self, String> {
+        let name = format!("{PREFIX}{rest}");
         if rest == "q_filter_hz" {
             return Ok(Self::QFilter);
         }
