@@ -9,33 +9,44 @@
 
 use crate::error::{ControllerError, Result};
 use nalgebra::{DMatrix, DVector};
+use rayon::prelude::*;
 
 /// Tile size of the blocked algorithms (columns per panel).
 const TILE: usize = 96;
 
 /// GᵀG for a G whose column c is zero above row `block · ⌊c / block⌋` (a block
 /// lower-triangular G with square blocks of size `block`, as a causal lifted system has).
-/// Only the lower triangle's tiles are multiplied, over the rows where both are nonzero;
-/// the upper triangle is mirrored.
+/// Only the lower triangle's tiles are multiplied, over the rows where both are nonzero,
+/// the tiles in parallel (rayon); the upper triangle is mirrored.
 pub fn causal_gram(g: &DMatrix<f64>, block: usize) -> DMatrix<f64> {
     let (rows, cols) = g.shape();
     let gt = g.transpose();
-    let mut gram = DMatrix::<f64>::zeros(cols, cols);
     let block = block.max(1);
-    for i0 in (0..cols).step_by(TILE) {
-        let bi = TILE.min(cols - i0);
-        // Rows above the first nonzero row of tile i contribute nothing to any (i, j ≤ i).
-        let r0 = (block * (i0 / block)).min(rows);
-        for j0 in (0..=i0).step_by(TILE) {
-            let bj = TILE.min(cols - j0);
-            let mut tile = gram.view_mut((i0, j0), (bi, bj));
+    let pairs: Vec<(usize, usize)> = (0..cols)
+        .step_by(TILE)
+        .flat_map(|i0| (0..=i0).step_by(TILE).map(move |j0| (i0, j0)))
+        .collect();
+    // Each tile on its own (the same arithmetic whatever the thread), over all cores.
+    let tiles: Vec<DMatrix<f64>> = pairs
+        .par_iter()
+        .map(|&(i0, j0)| {
+            let (bi, bj) = (TILE.min(cols - i0), TILE.min(cols - j0));
+            // Rows above the first nonzero row of tile i contribute nothing to (i, j ≤ i).
+            let r0 = (block * (i0 / block)).min(rows);
+            let mut tile = DMatrix::<f64>::zeros(bi, bj);
             tile.gemm(
                 1.0,
                 &gt.view((i0, r0), (bi, rows - r0)),
                 &g.view((r0, j0), (rows - r0, bj)),
                 0.0,
             );
-        }
+            tile
+        })
+        .collect();
+    drop(gt);
+    let mut gram = DMatrix::<f64>::zeros(cols, cols);
+    for (&(i0, j0), tile) in pairs.iter().zip(&tiles) {
+        gram.view_mut((i0, j0), tile.shape()).copy_from(tile);
     }
     gram.fill_upper_triangle_with_lower_triangle();
     gram
