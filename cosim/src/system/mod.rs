@@ -99,9 +99,9 @@ mod run;
 
 pub use error::SystemError;
 pub use master::SystemSlave;
+pub use model_description::units::Conversion;
 pub use plan::{
     Algorithm, ComponentPlan, ExternalInput, InputTarget, Link, Node, OutputPlan, PlanOptions,
     SystemPlan,
 };
 pub use run::{run, RunOptions, SystemRun};
-pub use model_description::units::Conversion;

@@ -15,8 +15,8 @@ use model_description::{
 
 use crate::system::error::SystemError;
 use crate::system::graph::Graph;
-use model_description::units::{conversion, variable_unit, Conversion, UnitRef};
 use fmi_import::{parse_value, Assignment, ValueType};
+use model_description::units::{conversion, variable_unit, Conversion, UnitRef};
 use ssp::{
     Component, Connection, Connector, ConnectorKind, ConnectorRef, ConnectorType, ParameterValue,
     System, SystemStructure, Unit,
