@@ -157,6 +157,26 @@ pub enum ImportError {
         /// The dynamic loader's message.
         reason: String,
     },
+    /// The binary is not a complete ELF shared object (read from the file, before any load).
+    #[error("shared library {path} ({size} bytes) cannot be used: {reason}")]
+    UnusableLibrary {
+        /// The binary's path inside the archive.
+        path: String,
+        /// The file's size in bytes.
+        size: u64,
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// The binary is an ELF file for another machine.
+    #[error("shared library {path} is built for {found}, but this machine is {expected}")]
+    ForeignArchitecture {
+        /// The binary's path inside the archive.
+        path: String,
+        /// The architecture in its ELF header.
+        found: String,
+        /// This machine's architecture.
+        expected: String,
+    },
     /// The shared library lacks an FMI 2.0 function.
     #[error("shared library {path} does not export the FMI 2.0 function {symbol}")]
     MissingSymbol {

@@ -9,6 +9,7 @@ use super::unpacked::UnpackedDir;
 use model_description::{CoSimulation, Finding, ModelDescription, ScalarVariable};
 
 use super::archive::{self, ArchiveLimits};
+use super::elf::{read_library, LibraryImage};
 use super::error::{ImportError, Result};
 use super::instance::{Instance, InstanceOptions};
 use super::library::{Library, PLATFORM};
@@ -70,31 +71,8 @@ impl Fmu {
     /// rule and the variable (see [`Fmu::findings`]), unless `strict` refuses it too.
     pub fn open_with(path: impl AsRef<Path>, options: &OpenOptions) -> Result<Self> {
         let path = path.as_ref();
-        let dir = archive::unpack(path, &options.limits)?;
-        let (description, findings) = read_description(path, dir.path(), options.strict)?;
-        for finding in &findings {
-            log::warn!("{}: {finding}", path.display());
-        }
-        let Some(co_simulation) = description.co_simulation().cloned() else {
-            return Err(ImportError::NotCoSimulation {
-                path: path.to_owned(),
-                model: description.model_name.clone(),
-                model_exchange: description.model_exchange.is_some(),
-            });
-        };
-        let (platform, extension) = PLATFORM;
-        let binary = format!(
-            "binaries/{platform}/{}.{extension}",
-            co_simulation.model_identifier
-        );
-        let file = dir.path().join(&binary);
-        if !file.is_file() {
-            return Err(ImportError::MissingBinary {
-                path: binary,
-                platforms: archive::entry_names(&dir.path().join("binaries")),
-                files: archive::entry_names(&dir.path().join("binaries").join(platform)),
-            });
-        }
+        let (dir, description, findings, co_simulation) = unpack_and_describe(path, options)?;
+        let (binary, file) = binary_path(&dir, &co_simulation)?;
         let library = Library::load(&file, &binary)?;
         Ok(Self {
             shared: Arc::new(Shared {
@@ -248,6 +226,83 @@ impl std::fmt::Debug for Fmu {
             .field("unpacked_dir", &self.shared.dir.path())
             .finish()
     }
+}
+
+/// What [`inspect`] reads from an FMU without running any of its code.
+#[derive(Debug)]
+pub struct Inspection {
+    /// The parsed and validated model description.
+    pub description: ModelDescription,
+    /// What validation found that does not refuse the FMU.
+    pub findings: Vec<Finding>,
+    /// The binary's path inside the archive (`binaries/linux64/<modelIdentifier>.so`).
+    pub binary: String,
+    /// The binary read as an ELF file (never loaded), or why it cannot be used.
+    pub library: Result<LibraryImage>,
+}
+
+/// Unpacks the FMU at `path` and reads its model description and the ELF file of its
+/// binary, without loading the library: inspecting an untrusted FMU runs none of its code.
+/// A missing, truncated or foreign library is reported in [`Inspection::library`].
+pub fn inspect(path: impl AsRef<Path>, options: &OpenOptions) -> Result<Inspection> {
+    let (dir, description, findings, co_simulation) = unpack_and_describe(path.as_ref(), options)?;
+    let (binary, library) = match binary_path(&dir, &co_simulation) {
+        Ok((binary, file)) => {
+            let library = read_library(&file, &binary);
+            (binary, library)
+        }
+        Err(e) => (expected_binary(&co_simulation), Err(e)),
+    };
+    Ok(Inspection {
+        description,
+        findings,
+        binary,
+        library,
+    })
+}
+
+/// Unpacks `path`, reads its model description (logging the findings) and requires
+/// Co-Simulation.
+fn unpack_and_describe(
+    path: &Path,
+    options: &OpenOptions,
+) -> Result<(UnpackedDir, ModelDescription, Vec<Finding>, CoSimulation)> {
+    let dir = archive::unpack(path, &options.limits)?;
+    let (description, findings) = read_description(path, dir.path(), options.strict)?;
+    for finding in &findings {
+        log::warn!("{}: {finding}", path.display());
+    }
+    let Some(co_simulation) = description.co_simulation().cloned() else {
+        return Err(ImportError::NotCoSimulation {
+            path: path.to_owned(),
+            model: description.model_name.clone(),
+            model_exchange: description.model_exchange.is_some(),
+        });
+    };
+    Ok((dir, description, findings, co_simulation))
+}
+
+/// `binaries/<platform>/<modelIdentifier>.<ext>`.
+fn expected_binary(co_simulation: &CoSimulation) -> String {
+    let (platform, extension) = PLATFORM;
+    format!(
+        "binaries/{platform}/{}.{extension}",
+        co_simulation.model_identifier
+    )
+}
+
+/// The binary's path inside the archive and on disk, or an error if it is missing.
+fn binary_path(dir: &UnpackedDir, co_simulation: &CoSimulation) -> Result<(String, PathBuf)> {
+    let binary = expected_binary(co_simulation);
+    let file = dir.path().join(&binary);
+    if !file.is_file() {
+        return Err(ImportError::MissingBinary {
+            path: binary,
+            platforms: archive::entry_names(&dir.path().join("binaries")),
+            files: archive::entry_names(&dir.path().join("binaries").join(PLATFORM.0)),
+        });
+    }
+    Ok((binary, file))
 }
 
 /// How [`Fmu::open_with`] opens an FMU.

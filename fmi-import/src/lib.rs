@@ -36,6 +36,7 @@
 //!   [`Instance`] are dropped.
 
 mod archive;
+mod elf;
 mod error;
 mod fmu;
 mod instance;
@@ -53,8 +54,9 @@ pub use archive::{
     entry_names as archive_entry_names, relative_path as archive_entry_path,
     unpack as unpack_archive,
 };
+pub use elf::{read_library, LibraryImage};
 pub use error::{ImportError, Result};
-pub use fmu::{Fmu, OpenOptions};
+pub use fmu::{inspect, Fmu, Inspection, OpenOptions};
 pub use instance::{Instance, InstanceOptions, InstanceState, StatusKind};
 pub use library::{FMI2_CS_FUNCTIONS, PLATFORM};
 pub mod raw;

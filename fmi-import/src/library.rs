@@ -11,6 +11,7 @@ use std::path::Path;
 use fmi_sys::fmi2;
 use libloading::os::unix::{Library as RawLibrary, RTLD_LOCAL, RTLD_NOW};
 
+use super::elf::read_library;
 use super::error::{ImportError, Result};
 
 /// The FMI platform directory under `binaries/` and the shared-library extension of this target.
@@ -120,8 +121,11 @@ impl Library {
     /// Loads `file` (shown in errors as `shown`, its path inside the archive), resolves all
     /// functions and checks `fmi2GetVersion` and `fmi2GetTypesPlatform`.
     ///
-    /// Loading runs the library's initialisers: the library is trusted to that extent.
+    /// The file is first read as ELF ([`read_library`]): a truncated library or one for
+    /// another architecture is refused before the loader maps it. Loading then runs the
+    /// library's initialisers: the library is trusted to that extent.
     pub fn load(file: &Path, shown: &str) -> Result<Self> {
+        read_library(file, shown)?;
         // SAFETY: loading runs the library's initialisers; an FMU is trusted to that extent.
         // RTLD_NOW reports unresolved dependencies now instead of crashing at a later call.
         let library =

@@ -1,9 +1,10 @@
-//! `cosim inspect FMU`: model information, capabilities, default experiment and a table of
-//! the variables.
+//! `cosim inspect FMU`: model information, capabilities, default experiment, a table of
+//! the variables and the FMI functions the binary exports. It reads, never executes: the
+//! library is read as an ELF file and never loaded, so none of the FMU's code runs.
 
 use anyhow::Context;
 use clap::Args;
-use fmi_import::Fmu;
+use fmi_import::{Inspection, OpenOptions, FMI2_CS_FUNCTIONS};
 use model_description::{
     ModelDescription, ScalarVariable, SimpleTypeKind, StartValue, VariableType,
 };
@@ -18,11 +19,50 @@ pub struct InspectArgs {
 }
 
 /// Prints the report for `args.fmu` to stdout.
+/// A library that cannot be loaded (missing, truncated, foreign, lacking FMI functions) is
+/// a warning in the report and makes the exit status non-zero.
 pub fn run(args: &InspectArgs) -> anyhow::Result<()> {
-    let fmu =
-        Fmu::open(&args.fmu).with_context(|| format!("cannot open FMU {}", args.fmu.display()))?;
-    print!("{}", report(fmu.model_description()));
-    Ok(())
+    let inspection = fmi_import::inspect(&args.fmu, &OpenOptions::default())
+        .with_context(|| format!("cannot open FMU {}", args.fmu.display()))?;
+    print!("{}", report(&inspection.description));
+    let (text, problem) = binary_report(&inspection);
+    print!("{text}");
+    match problem {
+        Some(problem) => anyhow::bail!("FMU {}: {problem}", args.fmu.display()),
+        None => Ok(()),
+    }
+}
+
+/// The binary's section of the report and what makes it unusable, if anything.
+fn binary_report(inspection: &Inspection) -> (String, Option<String>) {
+    let mut out = format!("\nBinary {} (read as ELF, not loaded):\n", inspection.binary);
+    let problem = match &inspection.library {
+        Ok(image) => {
+            let _ = writeln!(
+                out,
+                "  exports {} FMI functions: {}",
+                image.fmi_symbols.len(),
+                image.fmi_symbols.join(" ")
+            );
+            let missing: Vec<&str> = FMI2_CS_FUNCTIONS
+                .iter()
+                .copied()
+                .filter(|f| !image.fmi_symbols.iter().any(|s| s == f))
+                .collect();
+            (!missing.is_empty()).then(|| {
+                format!(
+                    "{} does not export the FMI 2.0 functions {}",
+                    inspection.binary,
+                    missing.join(", ")
+                )
+            })
+        }
+        Err(e) => Some(e.to_string()),
+    };
+    if let Some(problem) = &problem {
+        let _ = writeln!(out, "  warning: {problem}");
+    }
+    (out, problem)
 }
 
 /// `yes`/`no`.

@@ -7,6 +7,7 @@ mod ilc_crash_points;
 mod ilc_loop;
 mod ilc_resume;
 mod importer_findings;
+mod inspect_reads_only;
 mod kill_fixtures;
 mod reliability_kill;
 mod reliability_multi_fmu;

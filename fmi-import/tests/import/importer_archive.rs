@@ -352,10 +352,13 @@ fn a_binary_that_is_not_a_shared_library_is_named() {
     );
     let error = open_err(&path);
     assert!(
-        matches!(error, ImportError::NotASharedLibrary { .. }),
+        matches!(error, ImportError::UnusableLibrary { .. }),
         "{error}"
     );
-    assert_mentions(&error, &["binaries/linux64/Stub.so", "shared library"]);
+    assert_mentions(
+        &error,
+        &["shared library binaries/linux64/Stub.so", "not an ELF file"],
+    );
 }
 
 #[test]
