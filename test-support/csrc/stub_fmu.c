@@ -12,8 +12,15 @@
  *
  * Every exported function can be left out with -DOMIT_<name> (for the missing-symbol tests),
  * and -DSTUB_VERSION='"x"' changes what fmi2GetVersion returns.
+ * -DSTUB_CONSTRUCTOR_FILE='"/path"' adds a library constructor that writes that file (to show
+ * that a tool which must not run the FMU's code does not load the library).
+ * Misbehaviour after a sound start: -DSTUB_X_OUTPUT='expr' makes fmi2GetReal report expr
+ * (of s and x) as x, -DSTUB_GETREAL_NO_WRITE makes it return fmi2OK without writing,
+ * -DSTUB_TERMINATE_ERROR makes fmi2Terminate fail, -DSTUB_EXIT_IN_DOSTEP=T calls exit(0) in
+ * the first fmi2DoStep that ends after t = T.
  */
 #include <limits.h>
+#include <stdlib.h>
 #include <stddef.h>
 #include <stdio.h>
 #include <string.h>
@@ -85,6 +92,16 @@ static void initial_data(StubData *d) {
     strcpy(d->label, "stub");
 }
 
+#ifdef STUB_CONSTRUCTOR_FILE
+__attribute__((constructor)) static void stub_constructor(void) {
+    FILE *f = fopen(STUB_CONSTRUCTOR_FILE, "w");
+    if (f) {
+        fputs("the Stub library's constructor ran\n", f);
+        fclose(f);
+    }
+}
+#endif
+
 #ifndef OMIT_fmi2GetTypesPlatform
 EXPORT const char *fmi2GetTypesPlatform(void) { return "default"; }
 #endif
@@ -149,7 +166,15 @@ EXPORT fmi2Status fmi2EnterInitializationMode(fmi2Component c) { (void)c; return
 EXPORT fmi2Status fmi2ExitInitializationMode(fmi2Component c) { (void)c; return fmi2OK; }
 #endif
 #ifndef OMIT_fmi2Terminate
-EXPORT fmi2Status fmi2Terminate(fmi2Component c) { (void)c; return fmi2OK; }
+EXPORT fmi2Status fmi2Terminate(fmi2Component c) {
+#ifdef STUB_TERMINATE_ERROR
+    LOG((Stub *)c, fmi2Error, "logStatusError", "terminate fails on purpose");
+    return fmi2Error;
+#else
+    (void)c;
+    return fmi2OK;
+#endif
+}
 #endif
 #ifndef OMIT_fmi2Reset
 EXPORT fmi2Status fmi2Reset(fmi2Component c) {
@@ -167,9 +192,17 @@ static fmi2Status unknown_reference(Stub *s, const char *type, fmi2ValueReferenc
 EXPORT fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n,
                               fmi2Real value[]) {
     Stub *s = c;
+#ifdef STUB_GETREAL_NO_WRITE
+    (void)vr, (void)n, (void)value, (void)s;
+    return fmi2OK;
+#endif
+#ifndef STUB_X_OUTPUT
+#define STUB_X_OUTPUT x
+#endif
     for (size_t i = 0; i < n; i++) {
+        double x = s->data.x;
         switch (vr[i]) {
-        case 0: value[i] = s->data.x; break;
+        case 0: value[i] = STUB_X_OUTPUT; break;
         case 1: value[i] = s->data.u; break;
         case 2: value[i] = s->data.k; break;
         default: return unknown_reference(s, "Real", vr[i]);
@@ -381,6 +414,9 @@ EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolea
     }
     if (s->data.log_width > 0)
         LOG(s, fmi2OK, "logEvents", "%0*d", s->data.log_width, 7);
+#ifdef STUB_EXIT_IN_DOSTEP
+    if (t + h > STUB_EXIT_IN_DOSTEP) exit(0);
+#endif
     s->data.x += s->data.k * s->data.u * h;
     s->data.time = t + h;
     if (s->data.mode == 2 || s->data.mode == 4) {

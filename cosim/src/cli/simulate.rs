@@ -8,7 +8,7 @@ use atomic_write::write_atomically;
 use clap::Args;
 use cosim::master::input::InputKind;
 use cosim::master::{
-    recorded_variables, simulate, FmuSlave, InputTable, Restart, SimulationSpec, SlaveSetup,
+    first_non_finite, recorded_variables, simulate, FmuSlave, InputTable, Restart, SimulationSpec, SlaveSetup,
 };
 use cosim::output::{write_result_csv, ColumnKind, RealFormat};
 use fmi_import::{Fmu, OpenOptions};
@@ -61,6 +61,10 @@ pub struct SimulateArgs {
     /// each is the shortest text that reads back to the same double, as FMPy 0.3.32 writes it.
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u8).range(1..=17))]
     digits: Option<u8>,
+    /// Accept NaN and ±inf outputs. By default the results are written, the first
+    /// non-finite value is reported (variable and time) and the exit status is non-zero.
+    #[arg(long)]
+    allow_non_finite: bool,
 }
 
 /// Runs the simulation and writes the result.
@@ -127,7 +131,13 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
             RealFormat::from_digits(args.digits),
         )
     };
-    write_output(args.out.as_deref(), write)
+    write_output(args.out.as_deref(), write)?;
+    match first_non_finite(&names, &rows) {
+        Some(found) if !args.allow_non_finite => Err(anyhow::anyhow!(
+            "{found}; the results are written, --allow-non-finite accepts them"
+        )),
+        _ => Ok(()),
+    }
 }
 
 /// How each of the named input variables is applied (FMPy's rule: a Real of variability

@@ -129,7 +129,9 @@ pub fn simulate<S: Slave + ?Sized>(
     };
     let mut rows = Vec::new();
     let mut record = |slave: &mut S, t: f64, k: usize| -> Result<(), MasterError> {
-        let mut row = vec![0.0; 1 + slave.n_outputs()];
+        // NaN, not 0: an FMU that reports success without writing an output is noticed
+        // (see `non_finite`) instead of recording zeros that look like results.
+        let mut row = vec![f64::NAN; 1 + slave.n_outputs()];
         row[0] = t;
         slave
             .get_outputs(&mut row[1..])

@@ -9,6 +9,7 @@ mod ilc_resume;
 mod importer_findings;
 mod inspect_reads_only;
 mod kill_fixtures;
+mod non_finite_outputs;
 mod reliability_kill;
 mod reliability_multi_fmu;
 mod reliability_threads;
