@@ -301,6 +301,58 @@ impl PlantConfig {
                 Positive.check(format!("{prefix}.fs"), joint.fs)?;
             }
         }
+        self.validate_derived()
+    }
+
+    /// Checks the quantities the dynamics computes from the parameters (bounds of the
+    /// inertia terms over all angles, the gravity torques, the friction levels): finite
+    /// parameters such as m1 = 1e308 or l1 = m1 = 1e300 can still overflow them, and the
+    /// plant would then output ±inf with fmi2OK.
+    fn validate_derived(&self) -> Result<(), ParamError> {
+        let ArmParams { m1, m2, l1, l2, g } = self.arm;
+        let m11 = (m1 + m2) * l1 * l1 + m2 * l2 * l2 + 2.0 * m2 * l1 * l2;
+        let m22 = m2 * l2 * l2;
+        let mut derived = vec![
+            (
+                "(m1 + m2)·l1² + m2·l2² + 2·m2·l1·l2 (largest inertia term M11)".to_owned(),
+                m11,
+            ),
+            (
+                "M11·M22 (inertia determinant, M22 = m2·l2²)".to_owned(),
+                m11 * m22,
+            ),
+            (
+                "(m1 + m2)·g·(l1 + l2) (largest gravity torque)".to_owned(),
+                (m1 + m2) * g * (l1 + l2),
+            ),
+        ];
+        for (i, j) in self.joints.iter().enumerate() {
+            let joint = i + 1;
+            derived.push((
+                format!("joint{joint}.alpha0 + alpha1 + alpha2 (Stribeck friction level)"),
+                j.alpha0 + j.alpha1 + j.alpha2,
+            ));
+            derived.push((
+                format!(
+                    "joint{joint}.alpha0_neg + alpha1_neg + alpha2_neg (Stribeck friction level)"
+                ),
+                j.alpha0_neg + j.alpha1_neg + j.alpha2_neg,
+            ));
+            derived.push((
+                format!("joint{joint}.fc + fs (Coulomb and static friction levels)"),
+                j.fc + j.fs,
+            ));
+        }
+        for (name, value) in derived {
+            if !value.is_finite() {
+                return Err(ParamError {
+                    name,
+                    value,
+                    reason:
+                        "this quantity derived from the parameters overflows; it must be finite",
+                });
+            }
+        }
         Ok(())
     }
 }

@@ -325,6 +325,44 @@ fn invalid_parameters_are_named_when_initialization_ends() {
 }
 
 #[test]
+fn parameters_whose_derived_quantities_overflow_are_refused_at_initialization() {
+    for (assignments, derived) in [
+        (
+            &[("m1", 1e308)][..],
+            "(m1 + m2)·g·(l1 + l2) (largest gravity torque) = inf",
+        ),
+        (
+            &[("l1", 1e300), ("m1", 1e300)][..],
+            "(largest inertia term M11) = inf",
+        ),
+        (
+            &[("m2", 1e160)][..],
+            "(inertia determinant, M22 = m2·l2²) = inf",
+        ),
+        (
+            &[("joint1.alpha0", 1e308), ("joint1.alpha1", 1e308)][..],
+            "joint1.alpha0 + alpha1 + alpha2 (Stribeck friction level) = inf",
+        ),
+    ] {
+        let inst = Inst::new("derived overflow");
+        for (name, value) in assignments {
+            assert_eq!(
+                inst.set_real(&[name], &[*value]),
+                OK,
+                "{name} alone is finite"
+            );
+        }
+        assert_eq!(inst.setup_experiment(0.0), OK);
+        assert_eq!(inst.enter_initialization_mode(), OK);
+        assert_eq!(inst.exit_initialization_mode(), ERROR, "{assignments:?}");
+        assert_error(
+            &inst,
+            &["fmi2ExitInitializationMode", derived, "must be finite"],
+        );
+    }
+}
+
+#[test]
 fn setup_experiment_checks_its_arguments() {
     let cases: [(i32, f64, f64, i32, f64, &str); 3] = [
         (
