@@ -9,9 +9,7 @@
 use std::path::Path;
 
 use object::read::elf::{ElfFile, FileHeader, ProgramHeader};
-use object::{
-    Architecture, Endianness, FileKind, Object, ObjectKind, ObjectSection, ObjectSymbol,
-};
+use object::{Architecture, Endianness, FileKind, Object, ObjectKind, ObjectSection, ObjectSymbol};
 
 use super::error::{ImportError, Result};
 
@@ -55,7 +53,10 @@ pub fn read_library(file: &Path, shown: &str) -> Result<LibraryImage> {
 }
 
 /// [`read_library`] for one ELF class.
-fn read_elf<Elf: FileHeader<Endian = Endianness>>(data: &[u8], shown: &str) -> Result<LibraryImage> {
+fn read_elf<Elf: FileHeader<Endian = Endianness>>(
+    data: &[u8],
+    shown: &str,
+) -> Result<LibraryImage> {
     let unusable = |reason: String| ImportError::UnusableLibrary {
         path: shown.to_owned(),
         size: data.len() as u64,
@@ -78,7 +79,10 @@ fn read_elf<Elf: FileHeader<Endian = Endianness>>(data: &[u8], shown: &str) -> R
     }
     let endian = elf.endian();
     for segment in elf.elf_program_headers() {
-        let end = segment.p_offset(endian).into().checked_add(segment.p_filesz(endian).into());
+        let end = segment
+            .p_offset(endian)
+            .into()
+            .checked_add(segment.p_filesz(endian).into());
         if end.is_none_or(|end| end > data.len() as u64) {
             return Err(unusable(format!(
                 "a loadable segment ends at byte {} beyond the end of the file (truncated?)",

@@ -39,6 +39,7 @@ mod archive;
 mod elf;
 mod error;
 mod fmu;
+mod in_call;
 mod instance;
 mod library;
 mod logger;
@@ -57,6 +58,7 @@ pub use archive::{
 pub use elf::{read_library, LibraryImage};
 pub use error::{ImportError, Result};
 pub use fmu::{inspect, Fmu, Inspection, OpenOptions};
+pub use in_call::EXIT_IN_FMI_CALL;
 pub use instance::{Instance, InstanceOptions, InstanceState, StatusKind};
 pub use library::{FMI2_CS_FUNCTIONS, PLATFORM};
 pub mod raw;

@@ -17,7 +17,7 @@
  * Misbehaviour after a sound start: -DSTUB_X_OUTPUT='expr' makes fmi2GetReal report expr
  * (of s and x) as x, -DSTUB_GETREAL_NO_WRITE makes it return fmi2OK without writing,
  * -DSTUB_TERMINATE_ERROR makes fmi2Terminate fail, -DSTUB_EXIT_IN_DOSTEP=T calls exit(0) in
- * the first fmi2DoStep that ends after t = T.
+ * the first fmi2DoStep that ends after t = T, -DSTUB_FREE_ABORT aborts in fmi2FreeInstance.
  */
 #include <limits.h>
 #include <stdlib.h>
@@ -148,6 +148,9 @@ EXPORT fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String 
 #ifndef OMIT_fmi2FreeInstance
 EXPORT void fmi2FreeInstance(fmi2Component c) {
     Stub *s = c;
+#ifdef STUB_FREE_ABORT
+    abort();
+#endif
     if (s) s->cb->freeMemory(s);
 }
 #endif

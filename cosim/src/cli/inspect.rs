@@ -35,7 +35,10 @@ pub fn run(args: &InspectArgs) -> anyhow::Result<()> {
 
 /// The binary's section of the report and what makes it unusable, if anything.
 fn binary_report(inspection: &Inspection) -> (String, Option<String>) {
-    let mut out = format!("\nBinary {} (read as ELF, not loaded):\n", inspection.binary);
+    let mut out = format!(
+        "\nBinary {} (read as ELF, not loaded):\n",
+        inspection.binary
+    );
     let problem = match &inspection.library {
         Ok(image) => {
             let _ = writeln!(

@@ -8,9 +8,10 @@ use atomic_write::write_atomically;
 use clap::Args;
 use cosim::master::input::InputKind;
 use cosim::master::{
-    first_non_finite, recorded_variables, simulate, FmuSlave, InputTable, Restart, SimulationSpec, SlaveSetup,
+    first_non_finite, recorded_variables, simulate, simulate_with, FmuSlave, InputTable, Restart,
+    SimulationSpec, SlaveSetup,
 };
-use cosim::output::{write_result_csv, ColumnKind, RealFormat};
+use cosim::output::{partial_path, write_result_csv, ColumnKind, PartialCsv, RealFormat};
 use fmi_import::{Fmu, OpenOptions};
 use model_description::{Variability, VariableKind};
 use std::io::Write;
@@ -68,7 +69,13 @@ pub struct SimulateArgs {
 }
 
 /// Runs the simulation and writes the result.
+/// An `--out` file from an earlier run is removed first, so a failing run never leaves it
+/// looking like this run's result.
 pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
+    if let Some(out) = &args.out {
+        atomic_write::remove_if_present(out)
+            .with_context(|| format!("cannot remove the earlier result {}", out.display()))?;
+    }
     let input = args
         .input
         .as_deref()
@@ -116,28 +123,78 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         ),
         None => format!("cannot set up {}", md.model_name),
     })?;
-    let rows = simulate(&mut slave, input.as_ref(), &spec)?;
-    slave.instance_mut().terminate()?;
     let names: Vec<String> = std::iter::once("time".to_owned()).chain(outputs).collect();
     let kinds: Vec<ColumnKind> = std::iter::once(ColumnKind::Real)
         .chain(recorded.iter().map(|r| r.kind))
         .collect();
-    let write = |out: &mut dyn Write| {
-        write_result_csv(
-            out,
+    let format = RealFormat::from_digits(args.digits);
+    let rows = match args.out.as_deref() {
+        Some(path) => simulate_to_file(
+            &mut slave,
+            input.as_ref(),
+            &spec,
+            path,
             &names,
             &kinds,
-            &rows,
-            RealFormat::from_digits(args.digits),
-        )
+            format,
+        )?,
+        None => {
+            let rows = simulate(&mut slave, input.as_ref(), &spec)?;
+            write_output(None, |out| {
+                write_result_csv(out, &names, &kinds, &rows, format)
+            })?;
+            rows
+        }
     };
-    write_output(args.out.as_deref(), write)?;
+    // The results are complete on disk before the FMU is terminated and freed: a failure
+    // (or a crash) there is reported without losing them.
+    let shown = args
+        .out
+        .as_ref()
+        .map_or("standard output".to_owned(), |p| p.display().to_string());
+    slave.instance_mut().terminate().with_context(|| {
+        format!("the simulation completed and its results are in {shown}, but ending it failed")
+    })?;
     match first_non_finite(&names, &rows) {
         Some(found) if !args.allow_non_finite => Err(anyhow::anyhow!(
             "{found}; the results are written, --allow-non-finite accepts them"
         )),
         _ => Ok(()),
     }
+}
+
+/// Simulates with each row written to `path.partial` as it is computed, renamed to `path`
+/// when the run completes (an older `path` is removed first). A failed run names the
+/// partial file that keeps its rows.
+fn simulate_to_file(
+    slave: &mut FmuSlave,
+    input: Option<&InputTable>,
+    spec: &SimulationSpec,
+    path: &Path,
+    names: &[String],
+    kinds: &[ColumnKind],
+    format: RealFormat,
+) -> anyhow::Result<Vec<Vec<f64>>> {
+    let mut file = PartialCsv::create(path, names, kinds, format)
+        .with_context(|| format!("cannot write {}", partial_path(path).display()))?;
+    let mut write_error = None;
+    let rows = simulate_with(slave, input, spec, &mut |row| {
+        if write_error.is_none() {
+            write_error = file.push(row).err();
+        }
+    })
+    .with_context(|| {
+        format!(
+            "the rows computed so far are in {}",
+            file.partial().display()
+        )
+    })?;
+    if let Some(e) = write_error {
+        return Err(e).with_context(|| format!("cannot write {}", file.partial().display()));
+    }
+    file.finish()
+        .with_context(|| format!("cannot complete {}", path.display()))?;
+    Ok(rows)
 }
 
 /// How each of the named input variables is applied (FMPy's rule: a Real of variability

@@ -26,5 +26,5 @@ pub use laws::{law_params, set_law_param, LawError, LawFactory, LawSpec, Laws, L
 pub use mixed_refs::MixedRefs;
 pub use non_finite::{first_non_finite, NonFinite};
 pub use recording::{recorded_outputs, recorded_variables, Recorded};
-pub use simulate::{simulate, SimulationSpec, MAX_STEPS};
+pub use simulate::{simulate, simulate_with, SimulationSpec, MAX_STEPS};
 pub use slave::{Slave, SlaveError};

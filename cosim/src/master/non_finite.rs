@@ -53,7 +53,10 @@ pub fn first_non_finite(names: &[String], rows: &[Vec<f64>]) -> Option<NonFinite
                 Some(first) => first.count += 1,
                 None => {
                     found = Some(NonFinite {
-                        variable: names.get(i).cloned().unwrap_or_else(|| format!("column {i}")),
+                        variable: names
+                            .get(i)
+                            .cloned()
+                            .unwrap_or_else(|| format!("column {i}")),
                         time: row[0],
                         value,
                         count: 1,
@@ -78,7 +81,10 @@ mod tests {
             vec![0.2, f64::NAN, f64::NEG_INFINITY],
         ];
         let found = first_non_finite(&names, &rows).unwrap();
-        assert_eq!((found.variable.as_str(), found.time, found.count), ("b", 0.1, 3));
+        assert_eq!(
+            (found.variable.as_str(), found.time, found.count),
+            ("b", 0.1, 3)
+        );
         assert_eq!(first_non_finite(&names, &rows[..1]), None);
     }
 }

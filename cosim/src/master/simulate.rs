@@ -116,6 +116,17 @@ pub fn simulate<S: Slave + ?Sized>(
     input: Option<&InputTable>,
     spec: &SimulationSpec,
 ) -> Result<Vec<Vec<f64>>, MasterError> {
+    simulate_with(slave, input, spec, &mut |_| {})
+}
+
+/// [`simulate`], handing each row to `on_row` as soon as it is recorded (to write it to disk
+/// before the next step, so that a crash keeps it).
+pub fn simulate_with<S: Slave + ?Sized>(
+    slave: &mut S,
+    input: Option<&InputTable>,
+    spec: &SimulationSpec,
+    on_row: &mut dyn FnMut(&[f64]),
+) -> Result<Vec<Vec<f64>>, MasterError> {
     spec.validate()?;
     let mut u = vec![0.0; slave.n_inputs()];
     let failed = |operation, k: usize, t: f64| {
@@ -136,6 +147,7 @@ pub fn simulate<S: Slave + ?Sized>(
         slave
             .get_outputs(&mut row[1..])
             .map_err(failed("get_outputs", k, t))?;
+        on_row(&row);
         rows.push(row);
         Ok(())
     };

@@ -55,6 +55,25 @@ pub fn write_result_csv(
             names.len()
         )));
     }
+    out.write_all(header_line(names).as_bytes())?;
+    let mut line = String::new();
+    for (r, row) in rows.iter().enumerate() {
+        if row.len() != names.len() {
+            return Err(invalid(format!(
+                "result row {r} has {} values but there are {} columns",
+                row.len(),
+                names.len()
+            )));
+        }
+        line.clear();
+        push_row(&mut line, row, kinds, format);
+        out.write_all(line.as_bytes())?;
+    }
+    Ok(())
+}
+
+/// The header line: the double-quoted `names`, comma-separated, with its `\n`.
+pub fn header_line(names: &[String]) -> String {
     let mut line = String::new();
     for (i, name) in names.iter().enumerate() {
         if i > 0 {
@@ -65,26 +84,18 @@ pub fn write_result_csv(
         line.push('"');
     }
     line.push('\n');
-    out.write_all(line.as_bytes())?;
-    for (r, row) in rows.iter().enumerate() {
-        if row.len() != names.len() {
-            return Err(invalid(format!(
-                "result row {r} has {} values but there are {} columns",
-                row.len(),
-                names.len()
-            )));
+    line
+}
+
+/// Appends one row (as long as `kinds`) with its `\n`.
+pub fn push_row(line: &mut String, row: &[f64], kinds: &[ColumnKind], format: RealFormat) {
+    for (i, (&v, kind)) in row.iter().zip(kinds).enumerate() {
+        if i > 0 {
+            line.push(',');
         }
-        line.clear();
-        for (i, (&v, kind)) in row.iter().zip(kinds).enumerate() {
-            if i > 0 {
-                line.push(',');
-            }
-            push_value(&mut line, v, *kind, format);
-        }
-        line.push('\n');
-        out.write_all(line.as_bytes())?;
+        push_value(line, v, *kind, format);
     }
-    Ok(())
+    line.push('\n');
 }
 
 /// Appends one value of a column of `kind`.

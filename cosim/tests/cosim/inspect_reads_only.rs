@@ -39,7 +39,10 @@ fn inspect_lists_the_exported_functions_without_running_a_constructor() {
 
     // The marker works: loading the library (as simulate does) runs the constructor.
     drop(fmi_import::Fmu::open(&fmu).unwrap());
-    assert!(marker.exists(), "the constructor stub does not write its file");
+    assert!(
+        marker.exists(),
+        "the constructor stub does not write its file"
+    );
 }
 
 #[test]
@@ -51,7 +54,8 @@ fn inspect_warns_of_a_missing_fmi_function_and_fails() {
     assert_eq!(status, Some(1), "{stdout}{stderr}");
     assert!(stdout.contains("exports 33 FMI functions"), "{stdout}");
     assert!(
-        stderr.contains("binaries/linux64/Stub.so does not export the FMI 2.0 functions fmi2DoStep"),
+        stderr
+            .contains("binaries/linux64/Stub.so does not export the FMI 2.0 functions fmi2DoStep"),
         "{stderr}"
     );
 }
@@ -66,7 +70,10 @@ fn a_truncated_library_is_reported_by_inspect_and_refused_by_simulate() {
     let (status, stdout, stderr) = inspect(&fmu);
     assert_eq!(status, Some(1), "{stdout}{stderr}");
     assert!(stdout.contains("Model                Stub"), "{stdout}");
-    assert!(stdout.contains("warning: shared library binaries/linux64/Stub.so"), "{stdout}");
+    assert!(
+        stdout.contains("warning: shared library binaries/linux64/Stub.so"),
+        "{stdout}"
+    );
     assert!(stderr.contains("cannot be used"), "{stderr}");
 
     let out = Command::new(env!("CARGO_BIN_EXE_cosim"))
@@ -76,7 +83,11 @@ fn a_truncated_library_is_reported_by_inspect_and_refused_by_simulate() {
         .output()
         .unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(1), "no SIGBUS, a clear error: {stderr}");
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "no SIGBUS, a clear error: {stderr}"
+    );
     assert!(
         stderr.contains("shared library binaries/linux64/Stub.so")
             && stderr.contains("cannot be used"),

@@ -3,6 +3,7 @@
 mod cli_bad_input;
 mod cli_commands;
 mod cli_errors;
+mod end_of_run;
 mod ilc_crash_points;
 mod ilc_loop;
 mod ilc_resume;

@@ -38,7 +38,11 @@ fn an_infinite_output_is_named_with_its_time_and_fails_the_run() {
         "{stderr}"
     );
     let written = std::fs::read_to_string(dir.path().join("out.csv")).unwrap();
-    assert_eq!(written.lines().count(), 12, "header and 11 rows kept: {written}");
+    assert_eq!(
+        written.lines().count(),
+        12,
+        "header and 11 rows kept: {written}"
+    );
 
     let (status, stderr) = simulate(&fmu, dir.path(), &["--allow-non-finite"]);
     assert_eq!(status, Some(0), "{stderr}");
@@ -51,6 +55,9 @@ fn an_fmu_that_returns_ok_without_writing_its_outputs_is_reported() {
     let fmu = stub_fmu_with(dir.path(), "Mute.fmu", &stub_description(), &library);
     let (status, stderr) = simulate(&fmu, dir.path(), &[]);
     assert_eq!(status, Some(1), "{stderr}");
-    assert!(stderr.contains("non-finite output x = NaN at t = 0 (11 non-finite values in all)"), "{stderr}");
+    assert!(
+        stderr.contains("non-finite output x = NaN at t = 0 (11 non-finite values in all)"),
+        "{stderr}"
+    );
     assert!(stderr.contains("without writing the value"), "{stderr}");
 }

@@ -95,6 +95,7 @@ impl Instance {
     pub fn do_step(&mut self, time: f64, step: f64, no_set_prior: bool) -> Result<()> {
         self.require("fmi2DoStep", &[InstanceState::StepComplete])?;
         let mark = self.log.mark();
+        let in_call = crate::in_call::InCall::enter("fmi2DoStep");
         // SAFETY: the component is live; the arguments are plain values.
         let raw = unsafe {
             (self.functions().do_step)(
@@ -104,6 +105,7 @@ impl Instance {
                 fmi2::fmi2Boolean::from(no_set_prior),
             )
         };
+        drop(in_call);
         let mut status = Status::from_raw(raw);
         if status == Status::Pending {
             status = self.wait_for_step(time, mark)?;

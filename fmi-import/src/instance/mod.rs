@@ -195,6 +195,8 @@ impl Instance {
             componentEnvironment: log.environment(),
         });
         let mark = log.mark();
+        crate::in_call::watch_exits();
+        let in_call = crate::in_call::InCall::enter("fmi2Instantiate");
         // SAFETY: all strings are NUL-terminated and outlive the call; the callbacks struct
         // outlives the instance.
         let component = unsafe {
@@ -208,6 +210,7 @@ impl Instance {
                 fmi2::fmi2Boolean::from(options.logging_on),
             )
         };
+        drop(in_call);
         let Some(component) = NonNull::new(component) else {
             return Err(ImportError::Instantiate {
                 instance: name.to_owned(),
@@ -305,7 +308,9 @@ impl Instance {
         call: impl FnOnce(&Functions, fmi2::fmi2Component) -> fmi2::fmi2Status,
     ) -> Result<()> {
         let mark = self.log.mark();
+        let in_call = crate::in_call::InCall::enter(function);
         let status = Status::from_raw(call(self.functions(), self.component.as_ptr()));
+        drop(in_call);
         match status {
             Status::Ok | Status::Warning => Ok(()),
             other => Err(self.failure(function, other, mark)),
@@ -326,6 +331,7 @@ impl Drop for Instance {
         for mut handle in handles {
             self.free_handle(&mut handle);
         }
+        let _in_call = crate::in_call::InCall::enter("fmi2FreeInstance");
         // SAFETY: the component is live and freed exactly once, here.
         unsafe { (self.functions().free_instance)(self.component.as_ptr()) };
     }

@@ -33,7 +33,10 @@ fn truncated_libraries_are_refused_before_loading() {
             matches!(error, ImportError::UnusableLibrary { .. }),
             "cut at {keep}: {error}"
         );
-        assert_mentions(&error, &["binaries/linux64/Stub.so", &format!("({keep} bytes)")]);
+        assert_mentions(
+            &error,
+            &["binaries/linux64/Stub.so", &format!("({keep} bytes)")],
+        );
     }
 }
 
@@ -41,9 +44,23 @@ fn truncated_libraries_are_refused_before_loading() {
 fn a_library_for_another_machine_is_refused_naming_both_architectures() {
     let mut foreign = stub_library().to_vec();
     // e_machine (bytes 18..20, little-endian) = 183, AArch64 (or 62, x86-64, on AArch64).
-    let machine: u16 = if cfg!(target_arch = "aarch64") { 62 } else { 183 };
+    let machine: u16 = if cfg!(target_arch = "aarch64") {
+        62
+    } else {
+        183
+    };
     foreign[18..20].copy_from_slice(&machine.to_le_bytes());
     let error = open_error(&foreign);
-    assert!(matches!(error, ImportError::ForeignArchitecture { .. }), "{error}");
-    assert_mentions(&error, &["binaries/linux64/Stub.so", "is built for", "this machine is"]);
+    assert!(
+        matches!(error, ImportError::ForeignArchitecture { .. }),
+        "{error}"
+    );
+    assert_mentions(
+        &error,
+        &[
+            "binaries/linux64/Stub.so",
+            "is built for",
+            "this machine is",
+        ],
+    );
 }
