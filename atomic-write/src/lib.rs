@@ -14,10 +14,16 @@
 //! file of each write in progress, and whatever else a caller lists (unpacked FMUs), so that
 //! a signal handler, which exits without running destructors, can remove them first
 //! ([`remove_temporary`]).
+//!
+//! [`read_capped`] reads an input file with a size cap, so that an endless stream is an
+//! error naming the limit.
 
 #![warn(missing_docs)]
 
+mod bounded;
 mod temporary;
+
+pub use bounded::{read_capped, read_to_string_capped, MAX_INPUT_FILE_BYTES};
 
 pub use temporary::{is_listed_temporary, list_temporary, remove_temporary, unlist_temporary};
 

@@ -205,18 +205,19 @@ impl TrialMemory {
     /// Loads a memory saved by [`TrialMemory::save`]. Errors name the file and say whether it
     /// is missing, unreadable, not valid JSON (with line and column) or has an invalid grid.
     pub fn load(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|source| {
-            if source.kind() == std::io::ErrorKind::NotFound {
-                ControllerError::MemoryNotFound {
-                    path: path.to_owned(),
+        let text = atomic_write::read_to_string_capped(path, atomic_write::MAX_INPUT_FILE_BYTES)
+            .map_err(|source| {
+                if source.kind() == std::io::ErrorKind::NotFound {
+                    ControllerError::MemoryNotFound {
+                        path: path.to_owned(),
+                    }
+                } else {
+                    ControllerError::Read {
+                        path: path.to_owned(),
+                        source,
+                    }
                 }
-            } else {
-                ControllerError::Read {
-                    path: path.to_owned(),
-                    source,
-                }
-            }
-        })?;
+            })?;
         let memory: Self =
             serde_json::from_str(&text).map_err(|source| ControllerError::MemoryJson {
                 path: path.to_owned(),

@@ -77,5 +77,5 @@ pub use variables::{
     BooleanVariable, EnumerationVariable, IntegerVariable, RealVariable, ScalarVariable,
     StartValue, StringVariable, VariableKind, VariableType,
 };
-pub use well_formed::{check_well_formed, NotWellFormed};
+pub use well_formed::{check_well_formed, NotWellFormed, MAX_ATTRIBUTES_PER_ELEMENT};
 pub use xsd::{format_double, parse_double};

@@ -94,13 +94,25 @@ fn check_references(raw: &str, doctype: bool) -> Result<(), String> {
 
 /// The checks of one start tag: its name, each attribute name, no repeats, no `<` in a
 /// value, valid references.
+/// The most attributes, namespace declarations included, that one element may have: the
+/// later stages resolve names per attribute against the element's declarations, which is
+/// quadratic in their number (10^5 took minutes), and no FMI or SSP element needs more than
+/// a few dozen.
+pub const MAX_ATTRIBUTES_PER_ELEMENT: usize = 1000;
+
 fn check_start(start: &BytesStart, doctype: bool) -> Result<(), String> {
     let name = String::from_utf8_lossy(start.name().as_ref()).into_owned();
     if !is_name(&name) {
         return Err(format!("<{name}>: '{name}' is not an XML name"));
     }
     let mut seen = HashSet::new();
-    for attribute in start.attributes().with_checks(false) {
+    for (count, attribute) in start.attributes().with_checks(false).enumerate() {
+        if count == MAX_ATTRIBUTES_PER_ELEMENT {
+            return Err(format!(
+                "<{name}> has more than the limit of {MAX_ATTRIBUTES_PER_ELEMENT} attributes \
+                 (namespace declarations included)"
+            ));
+        }
         let attribute = attribute.map_err(|e| format!("<{name}>: {e}"))?;
         let key = String::from_utf8_lossy(attribute.key.as_ref()).into_owned();
         if !is_name(&key) {

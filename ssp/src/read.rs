@@ -43,10 +43,13 @@ pub(crate) fn read_ssd(
 /// The file's content as UTF-8 text, checked to be well-formed XML 1.0
 /// ([`model_description::check_well_formed`]).
 fn read_text(file: &Path) -> Result<String> {
-    let bytes = std::fs::read(file).map_err(|source| SspError::Io {
-        path: file.to_owned(),
-        source,
-    })?;
+    let bytes =
+        atomic_write::read_capped(file, atomic_write::MAX_INPUT_FILE_BYTES).map_err(|source| {
+            SspError::Io {
+                path: file.to_owned(),
+                source,
+            }
+        })?;
     let text = String::from_utf8(bytes).map_err(|e| {
         let valid = e.utf8_error().valid_up_to();
         let text = String::from_utf8_lossy(&e.as_bytes()[..valid]).into_owned();

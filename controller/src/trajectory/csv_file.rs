@@ -40,11 +40,13 @@ impl CsvTrajectory {
     /// a row with the wrong number of fields, a first time other than 0, non-increasing time,
     /// fewer than 4 rows.
     pub fn from_path(path: &Path) -> Result<Self> {
-        let file = std::fs::File::open(path).map_err(|source| ControllerError::Read {
-            path: path.to_owned(),
-            source,
-        })?;
-        Self::from_reader(path, file)
+        let bytes = atomic_write::read_capped(path, atomic_write::MAX_INPUT_FILE_BYTES).map_err(
+            |source| ControllerError::Read {
+                path: path.to_owned(),
+                source,
+            },
+        )?;
+        Self::from_reader(path, bytes.as_slice())
     }
 
     /// Reads and validates CSV content from `reader`, as [`CsvTrajectory::from_path`] does;

@@ -68,15 +68,19 @@ pub struct InputTable {
     source: PathBuf,
 }
 
+/// The most columns (`time` included) an input CSV may have.
+pub const MAX_INPUT_COLUMNS: usize = 10_000;
+
 impl InputTable {
     /// Reads a CSV file whose header is `time` followed by input names (names may be
     /// double-quoted, as FMPy writes them) and whose cells are finite numbers, with a
     /// non-decreasing time column and at least one row.
     pub fn from_csv(path: &Path) -> Result<Self, InputError> {
-        let text = std::fs::read_to_string(path).map_err(|source| InputError::Read {
-            path: path.to_owned(),
-            source,
-        })?;
+        let text = atomic_write::read_to_string_capped(path, atomic_write::MAX_INPUT_FILE_BYTES)
+            .map_err(|source| InputError::Read {
+                path: path.to_owned(),
+                source,
+            })?;
         Self::from_csv_text(&text, path)
     }
 
@@ -152,11 +156,21 @@ impl InputTable {
         if columns.len() < 2 {
             return Err((1, "no input columns after `time`".into()));
         }
+        if columns.len() > MAX_INPUT_COLUMNS {
+            return Err((
+                1,
+                format!(
+                    "{} columns, more than the limit of {MAX_INPUT_COLUMNS}",
+                    columns.len()
+                ),
+            ));
+        }
+        let mut seen = std::collections::HashSet::with_capacity(columns.len());
         for (i, name) in columns.iter().enumerate() {
             if name.is_empty() {
                 return Err((1, format!("column {} has an empty name", i + 1)));
             }
-            if columns[..i].contains(name) {
+            if !seen.insert(name.as_str()) {
                 return Err((1, format!("column `{name}` appears twice")));
             }
         }

@@ -54,6 +54,16 @@ impl SweptParam {
         default: impl FnOnce() -> Result<f64, String>,
     ) -> Result<Self, SweepError> {
         let grid = design == Design::Grid;
+        let points = match &spec.values {
+            ParamValues::Grid { points, .. } => Some(*points),
+            ParamValues::Relative { points, .. } => *points,
+            _ => None,
+        };
+        if points.is_some_and(|n| n as u64 > MAX_SETS) {
+            return Err(spec.error(format!(
+                "more grid points than the limit of {MAX_SETS} parameter sets of a sweep"
+            )));
+        }
         let axis = match &spec.values {
             ParamValues::Constant(v) => Axis::Values(vec![*v]),
             ParamValues::List(values) => Axis::Values(values.clone()),
@@ -113,8 +123,11 @@ fn spaced(lo: f64, hi: f64, n: usize) -> Vec<f64> {
         .collect()
 }
 
-/// Number of parameter sets of `design` over `params`; errors for an empty design, a grid
-/// too large to index, and axes that do not fit the design (no values, or a uniform range
+/// The most parameter sets a sweep may have, checked before anything is allocated for them.
+pub const MAX_SETS: u64 = 10_000_000;
+
+/// Number of parameter sets of `design` over `params`; errors for an empty design, more
+/// sets than [`MAX_SETS`], and axes that do not fit the design (no values, or a uniform range
 /// in a grid — only a hand-made spec has those), so that [`set_values`] can compute every
 /// set below the count.
 pub fn set_count(params: &[SweptParam], design: Design) -> Result<u64, SweepError> {
@@ -138,16 +151,25 @@ pub fn set_count(params: &[SweptParam], design: Design) -> Result<u64, SweepErro
             option: "--samples 0".into(),
             reason: "a Monte Carlo sweep needs at least 1 sample".into(),
         }),
+        Design::MonteCarlo { samples, .. } if samples > MAX_SETS => Err(SweepError::Option {
+            option: format!("--samples {samples}"),
+            reason: format!("more than the limit of {MAX_SETS} parameter sets of a sweep"),
+        }),
         Design::MonteCarlo { samples, .. } => Ok(samples),
         Design::Grid => params.iter().try_fold(1u64, |count, p| {
             let len = match &p.axis {
                 Axis::Values(v) => v.len() as u64,
                 Axis::Uniform { .. } => 1, // refused above
             };
-            count.checked_mul(len).ok_or_else(|| SweepError::Option {
-                option: format!("--param {}", p.name),
-                reason: "the grid has more than 2^64 parameter sets".into(),
-            })
+            count
+                .checked_mul(len)
+                .filter(|&n| n <= MAX_SETS)
+                .ok_or_else(|| SweepError::Option {
+                    option: format!("--param {}", p.name),
+                    reason: format!(
+                        "the grid has more than the limit of {MAX_SETS} parameter sets of a sweep"
+                    ),
+                })
         }),
     }
 }
@@ -308,5 +330,34 @@ mod tests {
         };
         let err = set_count(&[empty], mc).unwrap_err();
         assert!(err.to_string().contains("has no values"), "{err}");
+    }
+
+    #[test]
+    fn sweep_sizes_over_the_limit_are_refused_before_any_allocation() {
+        // A grid of 10^18 sets from six axes of 1000 points each.
+        let axes: Vec<SweptParam> = (0..6)
+            .map(|i| param(&format!("p{i}=1..2:1000"), Design::Grid).unwrap())
+            .collect();
+        let err = set_count(&axes, Design::Grid).unwrap_err().to_string();
+        assert!(
+            err.contains("more than the limit of 10000000 parameter sets"),
+            "{err}"
+        );
+        assert_eq!(set_count(&axes[..2], Design::Grid).unwrap(), 1_000_000);
+        // One axis of 10^12 points is refused before its values are allocated.
+        let err = param("a=1..2:1000000000000", Design::Grid)
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("limit of 10000000"), "{err}");
+        let samples = Design::MonteCarlo {
+            samples: 1_000_000_000_000,
+            seed: 1,
+        };
+        let uniform = param("a=1..2", samples).unwrap();
+        let err = set_count(&[uniform], samples).unwrap_err().to_string();
+        assert!(
+            err.contains("--samples 1000000000000") && err.contains("limit of 10000000"),
+            "{err}"
+        );
     }
 }

@@ -1,5 +1,6 @@
 //! cosim's integration tests, one binary: the CLI, ILC experiments, systems, sweeps, reliability.
 
+mod bounded_input;
 mod cli_bad_input;
 mod cli_commands;
 mod cli_errors;
