@@ -17,7 +17,8 @@
  * Misbehaviour after a sound start: -DSTUB_X_OUTPUT='expr' makes fmi2GetReal report expr
  * (of s and x) as x, -DSTUB_GETREAL_NO_WRITE makes it return fmi2OK without writing,
  * -DSTUB_TERMINATE_ERROR makes fmi2Terminate fail, -DSTUB_EXIT_IN_DOSTEP=T calls exit(0) in
- * the first fmi2DoStep that ends after t = T, -DSTUB_FREE_ABORT aborts in fmi2FreeInstance.
+ * the first fmi2DoStep that ends after t = T, -DSTUB_CRASH_IN_DOSTEP=T writes through a NULL
+ * pointer there instead (SIGSEGV), -DSTUB_FREE_ABORT aborts in fmi2FreeInstance.
  */
 #include <limits.h>
 #include <stdlib.h>
@@ -419,6 +420,9 @@ EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolea
         LOG(s, fmi2OK, "logEvents", "%0*d", s->data.log_width, 7);
 #ifdef STUB_EXIT_IN_DOSTEP
     if (t + h > STUB_EXIT_IN_DOSTEP) exit(0);
+#endif
+#ifdef STUB_CRASH_IN_DOSTEP
+    if (t + h > STUB_CRASH_IN_DOSTEP) *(volatile int *)(size_t)(s->data.mode * 0) = 1;
 #endif
     s->data.x += s->data.k * s->data.u * h;
     s->data.time = t + h;

@@ -9,6 +9,7 @@
 
 mod ilc;
 mod inspect;
+mod isolate;
 mod run;
 mod signals;
 mod simulate;
@@ -46,6 +47,9 @@ enum Command {
     SweepMerge(sweep::SweepMergeArgs),
     /// Simulate an SSP 1.0 system (.ssp or .ssd) of FMUs and write all outputs as CSV.
     Run(run::RunArgs),
+    /// The child process of `simulate --isolate` (internal).
+    #[command(name = "__fmu-worker", hide = true)]
+    FmuWorker(simulate::SimulateArgs),
 }
 
 /// How a successful command ended.
@@ -73,6 +77,7 @@ pub fn run(cli: Cli, laws: &Laws) -> anyhow::Result<Outcome> {
         Command::Sweep(args) => sweep::run(&args, laws).map(|()| Outcome::Done),
         Command::SweepMerge(args) => sweep::merge(&args).map(|()| Outcome::Done),
         Command::Run(args) => run::run(&args).map(|()| Outcome::Done),
+        Command::FmuWorker(args) => isolate::worker(&args).map(|()| Outcome::Done),
     }
 }
 

@@ -9,7 +9,7 @@ use clap::Args;
 use cosim::master::input::InputKind;
 use cosim::master::{
     first_non_finite, recorded_variables, simulate, simulate_with, FmuSlave, InputTable, Restart,
-    SimulationSpec, SlaveSetup,
+    SimulationSpec, Slave, SlaveSetup,
 };
 use cosim::output::{partial_path, write_result_csv, ColumnKind, PartialCsv, RealFormat};
 use fmi_import::{Fmu, OpenOptions};
@@ -21,7 +21,7 @@ use std::path::{Path, PathBuf};
 #[derive(Debug, Args)]
 pub struct SimulateArgs {
     /// The FMU (.fmu file, Co-Simulation).
-    fmu: PathBuf,
+    pub(super) fmu: PathBuf,
     /// Input signals: CSV with a `time` column and one column per input variable (Real,
     /// Integer, Enumeration or Boolean), applied at each communication point and held over
     /// the step. Continuous Reals are linearly interpolated between rows (first/last value
@@ -30,7 +30,7 @@ pub struct SimulateArgs {
     /// FMPy, the row of t_n (n ≥ 1) is recorded at the end of the step, before the inputs of
     /// t_n are applied: outputs with direct feedthrough show the inputs held over that step.
     #[arg(long, value_name = "CSV")]
-    input: Option<PathBuf>,
+    pub(super) input: Option<PathBuf>,
     /// Set a parameter before initialization (repeatable); enumerations take item names.
     #[arg(long = "param", value_name = "NAME=VALUE")]
     params: Vec<String>,
@@ -66,6 +66,11 @@ pub struct SimulateArgs {
     /// non-finite value is reported (variable and time) and the exit status is non-zero.
     #[arg(long)]
     allow_non_finite: bool,
+    /// Run the FMU instance in a child process (this program, talking over pipes): a crash
+    /// of the FMU becomes an error naming the FMU, the function and the signal, and the rows
+    /// computed so far are kept (in `--out`'s `.partial` file).
+    #[arg(long)]
+    pub(super) isolate: bool,
 }
 
 /// Runs the simulation and writes the result.
@@ -81,6 +86,121 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         .as_deref()
         .map(InputTable::from_csv)
         .transpose()?;
+    let mut prepared: Prepared<dyn EndingSlave> = if args.isolate {
+        super::isolate::spawn(args, input)?
+    } else {
+        let in_process = prepare(args, input)?;
+        Prepared {
+            slave: in_process.slave,
+            input: in_process.input,
+            spec: in_process.spec,
+            names: in_process.names,
+            kinds: in_process.kinds,
+        }
+    };
+    let Prepared {
+        slave,
+        input,
+        spec,
+        names,
+        kinds,
+    } = &mut prepared;
+    let (slave, input, spec, names, kinds) =
+        (&mut **slave, input.as_ref(), *spec, &*names, &*kinds);
+    let format = RealFormat::from_digits(args.digits);
+    let rows = match args.out.as_deref() {
+        Some(path) => simulate_to_file(slave, input, &spec, path, names, kinds, format)?,
+        None => {
+            let rows = simulate(slave, input, &spec)?;
+            write_output(None, |out| {
+                write_result_csv(out, names, kinds, &rows, format)
+            })?;
+            rows
+        }
+    };
+    // The results are complete on disk before the FMU is terminated and freed: a failure
+    // (or a crash) there is reported without losing them.
+    let shown = args
+        .out
+        .as_ref()
+        .map_or("standard output".to_owned(), |p| p.display().to_string());
+    slave.end().with_context(|| {
+        format!("the simulation completed and its results are in {shown}, but ending it failed")
+    })?;
+    match first_non_finite(names, &rows) {
+        Some(found) if !args.allow_non_finite => Err(anyhow::anyhow!(
+            "{found}; the results are written, --allow-non-finite accepts them"
+        )),
+        _ => Ok(()),
+    }
+}
+
+/// Simulates with each row written to `path.partial` as it is computed, renamed to `path`
+/// when the run completes (an older `path` is removed first). A failed run names the
+/// partial file that keeps its rows.
+fn simulate_to_file(
+    slave: &mut dyn Slave,
+    input: Option<&InputTable>,
+    spec: &SimulationSpec,
+    path: &Path,
+    names: &[String],
+    kinds: &[ColumnKind],
+    format: RealFormat,
+) -> anyhow::Result<Vec<Vec<f64>>> {
+    let mut file = PartialCsv::create(path, names, kinds, format)
+        .with_context(|| format!("cannot write {}", partial_path(path).display()))?;
+    let mut write_error = None;
+    let rows = simulate_with(slave, input, spec, &mut |row| {
+        if write_error.is_none() {
+            write_error = file.push(row).err();
+        }
+    })
+    .with_context(|| {
+        format!(
+            "the rows computed so far are in {}",
+            file.partial().display()
+        )
+    })?;
+    if let Some(e) = write_error {
+        return Err(e).with_context(|| format!("cannot write {}", file.partial().display()));
+    }
+    file.finish()
+        .with_context(|| format!("cannot complete {}", path.display()))?;
+    Ok(rows)
+}
+
+/// A slave ready to simulate, with what the run needs to know of it.
+pub(super) struct Prepared<S: ?Sized> {
+    /// The FMU instance (in this process or isolated), initialized.
+    pub(super) slave: Box<S>,
+    /// The `--input` table with its columns' kinds.
+    pub(super) input: Option<InputTable>,
+    /// Start, stop and step.
+    pub(super) spec: SimulationSpec,
+    /// The result's column names, `time` first.
+    pub(super) names: Vec<String>,
+    /// The result's column kinds.
+    pub(super) kinds: Vec<ColumnKind>,
+}
+
+/// A slave whose end (fmi2Terminate) is reported.
+pub(super) trait EndingSlave: Slave {
+    /// Ends the simulation (fmi2Terminate).
+    fn end(&mut self) -> anyhow::Result<()>;
+}
+
+impl EndingSlave for FmuSlave {
+    fn end(&mut self) -> anyhow::Result<()> {
+        Ok(self.instance_mut().terminate()?)
+    }
+}
+
+/// In-process preparation (also what an isolated worker runs): opens the FMU, resolves
+/// the inputs and recorded variables, sets the parameters and initializes the instance.
+pub(super) fn prepare(
+    args: &SimulateArgs,
+    input: Option<InputTable>,
+) -> anyhow::Result<Prepared<FmuSlave>> {
     let options = OpenOptions {
         strict: args.strict,
         ..OpenOptions::default()
@@ -115,7 +235,7 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         stop_time: Some(spec.stop),
         restart: Restart::ResetAndInitialize,
     };
-    let mut slave = FmuSlave::new(&fmu, "simulate", setup).with_context(|| match &args.input {
+    let slave = FmuSlave::new(&fmu, "simulate", setup).with_context(|| match &args.input {
         Some(p) => format!(
             "cannot set up {} with inputs from {}",
             md.model_name,
@@ -127,74 +247,13 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     let kinds: Vec<ColumnKind> = std::iter::once(ColumnKind::Real)
         .chain(recorded.iter().map(|r| r.kind))
         .collect();
-    let format = RealFormat::from_digits(args.digits);
-    let rows = match args.out.as_deref() {
-        Some(path) => simulate_to_file(
-            &mut slave,
-            input.as_ref(),
-            &spec,
-            path,
-            &names,
-            &kinds,
-            format,
-        )?,
-        None => {
-            let rows = simulate(&mut slave, input.as_ref(), &spec)?;
-            write_output(None, |out| {
-                write_result_csv(out, &names, &kinds, &rows, format)
-            })?;
-            rows
-        }
-    };
-    // The results are complete on disk before the FMU is terminated and freed: a failure
-    // (or a crash) there is reported without losing them.
-    let shown = args
-        .out
-        .as_ref()
-        .map_or("standard output".to_owned(), |p| p.display().to_string());
-    slave.instance_mut().terminate().with_context(|| {
-        format!("the simulation completed and its results are in {shown}, but ending it failed")
-    })?;
-    match first_non_finite(&names, &rows) {
-        Some(found) if !args.allow_non_finite => Err(anyhow::anyhow!(
-            "{found}; the results are written, --allow-non-finite accepts them"
-        )),
-        _ => Ok(()),
-    }
-}
-
-/// Simulates with each row written to `path.partial` as it is computed, renamed to `path`
-/// when the run completes (an older `path` is removed first). A failed run names the
-/// partial file that keeps its rows.
-fn simulate_to_file(
-    slave: &mut FmuSlave,
-    input: Option<&InputTable>,
-    spec: &SimulationSpec,
-    path: &Path,
-    names: &[String],
-    kinds: &[ColumnKind],
-    format: RealFormat,
-) -> anyhow::Result<Vec<Vec<f64>>> {
-    let mut file = PartialCsv::create(path, names, kinds, format)
-        .with_context(|| format!("cannot write {}", partial_path(path).display()))?;
-    let mut write_error = None;
-    let rows = simulate_with(slave, input, spec, &mut |row| {
-        if write_error.is_none() {
-            write_error = file.push(row).err();
-        }
+    Ok(Prepared {
+        slave: Box::new(slave),
+        input,
+        spec,
+        names,
+        kinds,
     })
-    .with_context(|| {
-        format!(
-            "the rows computed so far are in {}",
-            file.partial().display()
-        )
-    })?;
-    if let Some(e) = write_error {
-        return Err(e).with_context(|| format!("cannot write {}", file.partial().display()));
-    }
-    file.finish()
-        .with_context(|| format!("cannot complete {}", path.display()))?;
-    Ok(rows)
 }
 
 /// How each of the named input variables is applied (FMPy's rule: a Real of variability

@@ -243,6 +243,11 @@ impl InputTable {
         })
     }
 
+    /// How each input column is applied, in column order.
+    pub fn kinds(&self) -> &[InputKind] {
+        &self.kinds
+    }
+
     /// Input names, in column order.
     pub fn names(&self) -> &[String] {
         &self.names

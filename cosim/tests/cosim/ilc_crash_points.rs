@@ -186,7 +186,11 @@ impl Damage {
                 let mut bytes = std::fs::read(&slots).unwrap();
                 let half = len / 2;
                 // The slot of the latest trial is lost, the other one (a trial older) kept.
-                let lost = if latest.is_multiple_of(2) { 0..half } else { half..len };
+                let lost = if latest.is_multiple_of(2) {
+                    0..half
+                } else {
+                    half..len
+                };
                 bytes[lost].fill(0);
                 std::fs::write(&slots, bytes).unwrap();
             }

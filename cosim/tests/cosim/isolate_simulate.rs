@@ -1,0 +1,76 @@
+//! `cosim simulate --isolate`: the FMU instance runs in a child process (`cosim
+//! __fmu-worker`); its results equal the in-process run's, and a crash of the FMU is an
+//! error naming the FMU, the function and the signal, with the rows computed so far kept.
+
+use std::path::Path;
+use std::process::Command;
+
+use test_support::stub::{compile_stub, stub_description, stub_fmu_with, stub_library};
+
+/// Exit status and stderr of `cosim simulate fmu --stop 0.1 --step 0.01 --out OUT extra`.
+fn simulate(fmu: &Path, dir: &Path, out: &str, extra: &[&str]) -> (Option<i32>, String) {
+    let run = Command::new(env!("CARGO_BIN_EXE_cosim"))
+        .arg("simulate")
+        .arg(fmu)
+        .args(["--stop", "0.1", "--step", "0.01", "--out", out])
+        .args(extra)
+        .current_dir(dir)
+        .output()
+        .expect("the cosim binary runs");
+    (
+        run.status.code(),
+        String::from_utf8_lossy(&run.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn an_isolated_run_writes_what_the_in_process_run_writes() {
+    let dir = tempfile::tempdir().unwrap();
+    let fmu = stub_fmu_with(dir.path(), "Stub.fmu", &stub_description(), stub_library());
+    // x' = k u with u = 2 from the input file and k = 3: x(t) = 6 t.
+    std::fs::write(dir.path().join("u.csv"), "time,u\n0,2\n1,2\n").unwrap();
+    let args = ["--input", "u.csv", "--param", "k=3"];
+    let (status, stderr) = simulate(&fmu, dir.path(), "in.csv", &args);
+    assert_eq!(status, Some(0), "{stderr}");
+    let isolated: Vec<&str> = args.iter().copied().chain(["--isolate"]).collect();
+    let (status, stderr) = simulate(&fmu, dir.path(), "iso.csv", &isolated);
+    assert_eq!(status, Some(0), "{stderr}");
+    let read = |name: &str| std::fs::read_to_string(dir.path().join(name)).unwrap();
+    assert_eq!(read("iso.csv"), read("in.csv"));
+    let last: f64 = read("iso.csv")
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .nth(1)
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!((last - 0.6).abs() < 1e-12, "x(0.1) = {last}");
+}
+
+#[test]
+fn a_segfault_in_an_isolated_fmu_is_named_and_the_rows_are_kept() {
+    let dir = tempfile::tempdir().unwrap();
+    let library = compile_stub(&["-DSTUB_CRASH_IN_DOSTEP=0.055"]);
+    let fmu = stub_fmu_with(dir.path(), "Crash.fmu", &stub_description(), &library);
+    let (status, stderr) = simulate(&fmu, dir.path(), "out.csv", &["--isolate"]);
+    assert_eq!(status, Some(1), "{stderr}");
+    assert!(
+        stderr.contains("the isolated process of FMU")
+            && stderr.contains("Crash.fmu died in fmi2DoStep (t = 0.05")
+            && stderr.contains("killed by signal 11 (SIGSEGV)"),
+        "{stderr}"
+    );
+    assert!(
+        stderr.contains("the rows computed so far are in out.csv.partial"),
+        "{stderr}"
+    );
+    let partial = std::fs::read_to_string(dir.path().join("out.csv.partial")).unwrap();
+    assert_eq!(
+        partial.lines().count(),
+        7,
+        "header and t = 0 … 0.05: {partial}"
+    );
+    assert!(!dir.path().join("out.csv").exists());
+}
