@@ -116,6 +116,17 @@ pub fn simulate<S: Slave + ?Sized>(
     input: Option<&InputTable>,
     spec: &SimulationSpec,
 ) -> Result<Vec<Vec<f64>>, MasterError> {
+    simulate_with(slave, input, spec, &mut |_| {})
+}
+
+/// [`simulate`], handing each row to `on_row` as soon as it is recorded (to write it to disk
+/// before the next step, so that a crash keeps it).
+pub fn simulate_with<S: Slave + ?Sized>(
+    slave: &mut S,
+    input: Option<&InputTable>,
+    spec: &SimulationSpec,
+    on_row: &mut dyn FnMut(&[f64]),
+) -> Result<Vec<Vec<f64>>, MasterError> {
     spec.validate()?;
     let mut u = vec![0.0; slave.n_inputs()];
     let failed = |operation, k: usize, t: f64| {
@@ -129,11 +140,14 @@ pub fn simulate<S: Slave + ?Sized>(
     };
     let mut rows = Vec::new();
     let mut record = |slave: &mut S, t: f64, k: usize| -> Result<(), MasterError> {
-        let mut row = vec![0.0; 1 + slave.n_outputs()];
+        // NaN, not 0: an FMU that reports success without writing an output is noticed
+        // (see `non_finite`) instead of recording zeros that look like results.
+        let mut row = vec![f64::NAN; 1 + slave.n_outputs()];
         row[0] = t;
         slave
             .get_outputs(&mut row[1..])
             .map_err(failed("get_outputs", k, t))?;
+        on_row(&row);
         rows.push(row);
         Ok(())
     };
