@@ -119,8 +119,8 @@ fn bad_numbers_are_named() {
         ),
         (&["ilc", "--trials", "0"], "`0` must be at least 1"),
         (
-            &["ilc", "--friction", "coulomb"],
-            "unknown friction model `coulomb`",
+            &["ilc", "--friction", "lu gre"],
+            "`lu gre` is not a friction model name",
         ),
         (
             &["ilc", "--law", "pid"],
@@ -198,6 +198,18 @@ fn bad_input_with_the_plant_fmu_is_named() {
         &["glue", "stribeck"],
     );
     fails_naming(&["simulate", f, "--param", "q1=1"], cwd, &["q1"]);
+    // The friction models are the items of the FMU's enumeration: an unknown one is named
+    // with the FMU's list.
+    fails_naming(
+        &["ilc", "--fmu", f, "--friction", "coulomb"],
+        cwd,
+        &[
+            "'coulomb'",
+            "friction_model",
+            "coulomb_viscous=2",
+            "lugre=4",
+        ],
+    );
     // An input the master drives at every step cannot also be a parameter.
     let driven = "cannot be set by a parameter assignment: it is an input the master sets";
     fails_naming(

@@ -189,7 +189,7 @@ fn a_second_signal_quits_at_once_and_leaves_no_unpacked_fmu() {
 }
 
 #[test]
-fn a_signal_ends_simulate_and_sweep_at_once_leaving_no_unpacked_fmu_nor_new_output() {
+fn a_signal_ends_simulate_and_sweep_at_once_leaving_no_unpacked_fmu_nor_stale_output() {
     let Some(fmu) = fmu() else { return };
     let dir = tempfile::tempdir().unwrap();
     // Earlier results that the interrupted runs would replace.
@@ -259,9 +259,19 @@ fn a_signal_ends_simulate_and_sweep_at_once_leaving_no_unpacked_fmu_nor_new_outp
             .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
             .collect();
         left.sort();
-        assert_eq!(left, ["out.csv", "sweep.csv"], "cosim {}", args[0]);
-        for (name, text) in earlier {
-            assert_eq!(std::fs::read_to_string(results.join(name)).unwrap(), text);
-        }
+        // simulate removed the earlier out.csv when it started (a stale result is never
+        // presented as this run's) and keeps the rows it computed under a name that says
+        // they are partial; the sweep leaves the earlier sweep.csv as it was.
+        assert_eq!(left, ["out.csv.partial", "sweep.csv"], "cosim {}", args[0]);
+        let partial = std::fs::read_to_string(results.join("out.csv.partial")).unwrap();
+        assert!(
+            partial.starts_with("\"time\""),
+            "{}",
+            &partial[..partial.len().min(80)]
+        );
+        assert_eq!(
+            std::fs::read_to_string(results.join("sweep.csv")).unwrap(),
+            earlier[1].1
+        );
     }
 }
