@@ -57,6 +57,21 @@ impl MemorySlots {
         })
     }
 
+    /// Opens the slots file at `path` as it is (creating it if missing): for a run resumed
+    /// from its newest slot, whose other slot must survive until it is overwritten.
+    pub fn open_existing(path: &Path) -> io::Result<Self> {
+        let file = OpenOptions::new()
+            .read(true)
+            .write(true)
+            .create(true)
+            .truncate(false)
+            .open(path)?;
+        Ok(Self {
+            file,
+            buf: Vec::new(),
+        })
+    }
+
     /// Writes `memory` into slot `memory.trials() mod 2` with one positioned write. Errors if
     /// a value is not finite (as [`TrialMemory::save`] does).
     pub fn write(&mut self, memory: &TrialMemory) -> io::Result<()> {

@@ -182,6 +182,10 @@ pub struct ResultsDir {
     unsynced_trials: Vec<PathBuf>,
     /// Whether a trial was recorded since the last [`ResultsDir::finish`].
     unfinished: bool,
+    /// Whether `memory.slots` holds the memory this run resumed from, ahead of `memory.json`:
+    /// it is then opened as it is, not emptied, so that a kill before the next checkpoint
+    /// still finds that trial's slot (emptying it left a summary ahead of every memory).
+    keep_slots: bool,
     sync_interval: Duration,
     /// When the last checkpoint was made (`None`: none yet in this run).
     last_sync: Option<Instant>,
@@ -276,6 +280,7 @@ impl ResultsDir {
         Ok(Self {
             rows: point.rows,
             summary_len: point.summary_len,
+            keep_slots: point.ahead.is_some(),
             unsynced: point.ahead,
             unfinished: point.slots,
             ..Self::open(dir, point.n_joints)?
@@ -301,6 +306,7 @@ impl ResultsDir {
             unsynced: None,
             unsynced_trials: Vec::new(),
             unfinished: false,
+            keep_slots: false,
             sync_interval: DEFAULT_SYNC_INTERVAL,
             last_sync: None,
         })
@@ -379,8 +385,12 @@ impl ResultsDir {
             Some(slots) => slots,
             None => {
                 let path = self.slots_path();
-                let slots =
-                    MemorySlots::create(&path).map_err(|source| dir_error(&path, source))?;
+                let slots = if self.keep_slots {
+                    MemorySlots::open_existing(&path)
+                } else {
+                    MemorySlots::create(&path)
+                };
+                let slots = slots.map_err(|source| dir_error(&path, source))?;
                 self.slots.insert(slots)
             }
         };

@@ -22,10 +22,6 @@ const TRIALS: u64 = 24;
 const KILLS: usize = 8;
 
 #[test]
-#[ignore = "fails about 1 run in 3 since the session-9 merges (passes 4/4 on the perf branch): \
-            a kill can leave summary.csv rows beyond memory.slots' newest trial (e.g. 18 rows, \
-            memory 11); the resume still cuts the summary and recomputes, but the invariant \
-            m <= rows <= m + 1 is broken. Run with --ignored; see the session-9 closing note"]
 fn repeated_sigkills_lose_no_trial_and_corrupt_no_file() {
     let Some(fmu) = fmu() else { return };
     let dir = tempfile::tempdir().unwrap();
