@@ -13,7 +13,6 @@ use super::ilc::IlcExperiment;
 use super::sensitivity::{FiniteDifference, SensitivityModel};
 use controller::{IlcController, IlcSettings, LearningLaw, Trajectory, TrialMemory};
 use fmi_import::{Assignment, Fmu, ImportError, Value};
-use model_description::VariableType;
 use std::fmt;
 use std::str::FromStr;
 use std::sync::Arc;
@@ -22,9 +21,9 @@ use std::sync::Arc;
 pub const FRICTION_PARAMETER: &str = "friction_model";
 
 /// A friction model of the plant: an item of the enumeration type of the FMU's
-/// [`FRICTION_PARAMETER`]. The FMU's model description is the one list of the choices
-/// ([`Friction::choices`]); a name is checked against it when the experiment is built, and
-/// an unknown one is an error that lists the FMU's items.
+/// [`FRICTION_PARAMETER`]. The FMU's model description is the one list of the choices: a
+/// name is checked against it when the experiment is built, and an unknown one is an error
+/// that lists the FMU's items.
 ///
 /// On the command line an item is written with `-` for `_` (`coulomb-viscous` for the item
 /// `coulomb_viscous`); either spelling is accepted.
@@ -42,33 +41,6 @@ impl Friction {
     /// The enumeration item of [`FRICTION_PARAMETER`] in the FMU (`coulomb_viscous`, ...).
     pub fn item(&self) -> &str {
         &self.item
-    }
-
-    /// The friction models `fmu` offers: the items of its [`FRICTION_PARAMETER`]'s
-    /// enumeration type, in the order of the model description.
-    pub fn choices(fmu: &Fmu) -> Result<Vec<Friction>, ImportError> {
-        let description = fmu.model_description();
-        let variable = description.variable(FRICTION_PARAMETER).ok_or_else(|| {
-            ImportError::UnknownVariable {
-                model: description.model_name.clone(),
-                name: FRICTION_PARAMETER.to_owned(),
-            }
-        })?;
-        let items = match &variable.ty {
-            VariableType::Enumeration(e) => description.enumeration_type(&e.declared_type),
-            _ => None,
-        };
-        Ok(items
-            .map(|items| {
-                items
-                    .items
-                    .iter()
-                    .map(|item| Friction {
-                        item: item.name.clone(),
-                    })
-                    .collect()
-            })
-            .unwrap_or_default())
     }
 }
 

@@ -4,8 +4,8 @@
 //! a rule that makes a simulation ambiguous or unsafe refuses it always, and
 //! `cosim validate` lists every finding with exit status 1 (0 for a clean FMU).
 
+use crate::cosim_cli::cosim;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 use fmi_import::{validate, Fmu, ImportError, OpenOptions};
 use model_description::{Rule, Severity};
@@ -116,19 +116,6 @@ fn a_duplicate_variable_name_is_refused_even_when_not_strict() {
     assert_eq!(validation.findings.len(), 1);
     assert_eq!(validation.findings[0].rule, Rule::UniqueVariableName);
     assert_eq!(validation.findings[0].severity(), Severity::Refuse);
-}
-
-/// Exit status, stdout and stderr of `cosim args`.
-fn cosim(args: &[&str]) -> (Option<i32>, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_cosim"))
-        .args(args)
-        .output()
-        .expect("the cosim binary runs");
-    (
-        out.status.code(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
 }
 
 #[test]

@@ -5,20 +5,12 @@
 use std::path::Path;
 use std::process::Command;
 
+use crate::cosim_cli::cosim;
 use test_support::stub::{compile_stub, stub_description, stub_fmu_with, stub_library};
 
 /// Exit status, stdout and stderr of `cosim inspect fmu`.
 fn inspect(fmu: &Path) -> (Option<i32>, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_cosim"))
-        .arg("inspect")
-        .arg(fmu)
-        .output()
-        .expect("the cosim binary runs");
-    (
-        out.status.code(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
+    cosim(&["inspect", fmu.to_str().expect("a UTF-8 path")])
 }
 
 #[test]

@@ -4,6 +4,7 @@ mod bounded_input;
 mod cli_bad_input;
 mod cli_commands;
 mod cli_errors;
+mod cosim_cli;
 mod end_of_run;
 mod ilc_crash_points;
 mod ilc_loop;
