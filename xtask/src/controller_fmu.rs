@@ -4,6 +4,7 @@
 //! it the FMU has no learned table: pure PD + q̈_d).
 
 use crate::fmu::{self, Entry, FmuSpec};
+use crate::test_build::Artifacts;
 use crate::util::Workspace;
 use anyhow::Result;
 use std::path::PathBuf;
@@ -19,10 +20,20 @@ pub const ILC_CONTROLLER: FmuSpec = FmuSpec {
 
 /// Builds `IlcController.fmu`; returns its path.
 pub fn build(ws: &Workspace) -> Result<PathBuf> {
+    fmu::build_spec(ws, &ILC_CONTROLLER, resources())
+}
+
+/// Packages `IlcController.fmu` from the release test build; returns its path.
+pub fn package_built(ws: &Workspace, built: &Artifacts) -> Result<PathBuf> {
+    fmu::package_built(ws, &ILC_CONTROLLER, built, resources())
+}
+
+/// The archive's resources: the trial memory that `ILCOSIM_CONTROLLER_MEMORY` names, if any.
+fn resources() -> Vec<Entry> {
     let memory = std::env::var_os("ILCOSIM_CONTROLLER_MEMORY").map(|memory| Entry {
         name: "resources/memory.json".into(),
         source: PathBuf::from(memory),
         executable: false,
     });
-    fmu::build_spec(ws, &ILC_CONTROLLER, memory.into_iter().collect())
+    memory.into_iter().collect()
 }

@@ -5,11 +5,13 @@
 //! extra entries the caller adds (e.g. resources). Entries carry a fixed timestamp, so equal
 //! inputs give a byte-identical FMU. The archive is written atomically.
 
+use crate::test_build::Artifacts;
 use crate::util::{self, Workspace};
 use anyhow::{bail, Context, Result};
 use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::process::Command;
 use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, DateTime, ZipWriter};
 
@@ -50,14 +52,51 @@ pub fn build(ws: &Workspace) -> Result<PathBuf> {
     build_spec(ws, &TWO_LINK_ARM, Vec::new())
 }
 
-/// Builds the release library of `spec`, generates its model files and writes the FMU with
-/// `extra` entries appended; returns its path.
+/// Builds the release library and model-files binary of `spec` with `cargo build -p`, then
+/// packages them with `extra` entries appended; returns the FMU's path.
 pub fn build_spec(ws: &Workspace, spec: &FmuSpec, extra: Vec<Entry>) -> Result<PathBuf> {
-    util::run(&mut ws.cargo(["build", "--release", "-p", spec.package, "--lib"]))?;
-    let library = ws.release_dir().join(spec.library);
+    util::run(&mut ws.cargo([
+        "build",
+        "--release",
+        "-p",
+        spec.package,
+        "--lib",
+        "--bin",
+        spec.files_bin,
+    ]))?;
+    let release = ws.release_dir();
+    package(
+        ws,
+        spec,
+        &release.join(spec.library),
+        &release.join(spec.files_bin),
+        extra,
+    )
+}
+
+/// Packages `spec` from the libraries and binaries of the release test build.
+pub fn package_built(
+    ws: &Workspace,
+    spec: &FmuSpec,
+    built: &Artifacts,
+    extra: Vec<Entry>,
+) -> Result<PathBuf> {
+    let library = built.library(spec.library)?;
+    package(ws, spec, library, built.binary(spec.files_bin)?, extra)
+}
+
+/// Writes `<target>/fmu/<Model>.fmu` from the cdylib `library` and the model files that
+/// `files_bin` generates, with `extra` entries appended; returns its path.
+fn package(
+    ws: &Workspace,
+    spec: &FmuSpec,
+    library: &Path,
+    files_bin: &Path,
+    extra: Vec<Entry>,
+) -> Result<PathBuf> {
     if !library.is_file() {
         bail!(
-            "cargo built {} but {} is missing (is crate-type cdylib?)",
+            "{} has no library {} (is crate-type cdylib?)",
             spec.package,
             library.display()
         );
@@ -71,11 +110,9 @@ pub fn build_spec(ws: &Workspace, spec: &FmuSpec, extra: Vec<Entry>) -> Result<P
             .with_context(|| format!("cannot clear {}", staging.display()))?;
     }
     fs::create_dir_all(&staging).with_context(|| format!("cannot create {}", staging.display()))?;
-    let mut generate = ws.cargo(["run", "--quiet", "--release", "-p", spec.package, "--bin"]);
-    generate.arg(spec.files_bin).arg("--").arg(&staging);
-    util::run(&mut generate)?;
+    util::run(Command::new(files_bin).arg(&staging))?;
     let fmu = fmu_path(ws, spec);
-    let mut list = entries(spec, &staging, &library)?;
+    let mut list = entries(spec, &staging, library)?;
     list.extend(extra);
     write_zip(&list, &fmu)?;
     eprintln!("fmu: wrote {}", fmu.display());
@@ -181,7 +218,7 @@ mod tests {
     use crate::util::testutil::Scratch;
     use std::io::Read;
 
-    /// Packages like `build_spec` does, without cargo.
+    /// Packages like `package` does, without cargo and the model-files binary.
     fn package(staging: &Path, library: &Path, fmu: &Path) -> Result<()> {
         write_zip(&entries(&TWO_LINK_ARM, staging, library)?, fmu)
     }

@@ -9,6 +9,7 @@ mod fmu;
 mod fuzz;
 mod setup;
 mod test;
+mod test_build;
 mod util;
 
 use anyhow::{bail, Context, Result};
@@ -26,9 +27,10 @@ commands:
   fmu              build the release plant and controller libraries and write
                    <target>/fmu/TwoLinkArm.fmu and <target>/fmu/IlcController.fmu
   test [--only STAGE]
-                   setup, cargo fmt --check, clippy -D warnings, fmu, cargo test --release,
-                   the Slurm tests on a local cluster, then the FMPy tests (pytest
-                   tests/python); stops at the first failure; --only runs one stage:
+                   setup, cargo fmt --check, clippy --release -D warnings, the release test
+                   build (both FMUs are packaged from it), cargo test --release, the Slurm
+                   tests on a local cluster, then the FMPy tests (pytest tests/python);
+                   stops at the first failure; --only runs one stage:
                    {test_stages}
   demo [--trials N]
                    install what the build needs as setup does (libclang-dev, fonts-dejavu-core),
@@ -166,7 +168,7 @@ mod tests {
         for (name, _) in fuzz::TARGETS {
             assert!(text.contains(name), "{name} missing from the usage");
         }
-        assert!(text.contains("setup, fmt, clippy, fmu, build, cargo test, slurm, pytest"));
+        assert!(text.contains("setup, fmt, clippy, build, cargo test, slurm, pytest"));
     }
 
     #[test]

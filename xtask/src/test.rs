@@ -1,13 +1,18 @@
-//! `cargo xtask test`: set-up, formatting, lints, the FMU, the Rust tests, the Slurm tests
-//! and the FMPy tests, in that order, stopping at the first stage that fails.
-//! `cargo xtask test --only STAGE` runs one stage alone.
+//! `cargo xtask test`: set-up, formatting, lints, the release build with both FMUs, the Rust
+//! tests, the Slurm tests and the FMPy tests, in that order, stopping at the first stage that
+//! fails. `cargo xtask test --only STAGE` runs one stage alone.
 //!
 //! The Rust tests run with `--release`: the FMU and the `cosim` binary are release builds
-//! anyway, and the physics-heavy tests run many times faster than in a debug build. The
-//! `cosim` binary the FMPy tests use is the one `cargo test` builds for the integration
-//! tests (`build` stage, `--no-run`): a separate `cargo build -p cosim` resolves the
-//! dependencies' features for cosim alone, without the test dependencies', and so compiled
-//! most of the dependency tree a second time.
+//! anyway, and the physics-heavy tests run many times faster than in a debug build. Every
+//! stage after `fmt` builds with the same profile and the same features, so each crate is
+//! compiled once:
+//! - `clippy` runs with `--release`: the build scripts (fmi-sys's bindgen run among them) and
+//!   proc macros it compiles are the ones the release build reuses;
+//! - `build` is `cargo test --workspace --release --no-run`, and both FMUs and the `cosim`
+//!   binary of the FMPy tests are taken from its artifacts ([`test_build`]). A separate
+//!   `cargo build -p plant-fmu` or `-p cosim` resolves the dependencies' features for that
+//!   package alone, without the test dependencies', and so compiled most of the dependency
+//!   tree a second time.
 //!
 //! The `slurm` stage starts a throwaway single-node Slurm cluster under `<target>/slurm`
 //! (`scripts/slurm/start-local-cluster.sh`), runs cosim's `sweep_slurm` tests against it
@@ -15,7 +20,7 @@
 //! and stops the cluster again whether the tests passed or not.
 
 use crate::util::{self, Workspace};
-use crate::{controller_fmu, fmu, setup};
+use crate::{controller_fmu, fmu, setup, test_build};
 use anyhow::{bail, Context, Result};
 use std::path::PathBuf;
 use std::process::Command;
@@ -52,7 +57,7 @@ impl TestEnv {
 /// A stage's name and what it runs.
 type Stage = (&'static str, fn(&Workspace, &mut TestEnv) -> Result<()>);
 
-const STAGES: [Stage; 8] = [
+const STAGES: [Stage; 7] = [
     ("setup", |ws, env| {
         env.python = Some(setup::run(ws)?.python);
         Ok(())
@@ -65,25 +70,22 @@ const STAGES: [Stage; 8] = [
             "clippy",
             "--workspace",
             "--all-targets",
+            "--release",
             "--",
             "-D",
             "warnings",
         ]))
     }),
-    ("fmu", |ws, env| {
-        env.fmu = Some(fmu::build(ws)?);
-        env.controller_fmu = Some(controller_fmu::build(ws)?);
-        Ok(())
-    }),
     ("build", |ws, env| {
-        util::run(&mut ws.cargo(["test", "--workspace", "--release", "--no-run"]))?;
-        let cosim = ws.release_dir().join("cosim");
-        anyhow::ensure!(
-            cosim.is_file(),
-            "cargo test --no-run built no {} (cosim's integration tests need it)",
-            cosim.display()
-        );
-        env.cosim = Some(cosim);
+        let built = test_build::build(ws)?;
+        env.cosim = Some(built.binary("cosim")?.to_path_buf());
+        env.fmu = Some(fmu::package_built(
+            ws,
+            &fmu::TWO_LINK_ARM,
+            &built,
+            Vec::new(),
+        )?);
+        env.controller_fmu = Some(controller_fmu::package_built(ws, &built)?);
         Ok(())
     }),
     ("cargo test", |ws, env| {
