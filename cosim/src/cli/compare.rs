@@ -5,9 +5,9 @@
 
 use anyhow::Context;
 use clap::Args;
-use cosim::output::plots::plot_error_vs_trial_compared;
-use cosim::output::summary::read_summary;
-use cosim::output::SummaryRow;
+use results::plots::plot_error_vs_trial_compared;
+use results::summary::read_summary;
+use results::SummaryRow;
 use std::path::PathBuf;
 
 /// Arguments of `cosim compare`.

@@ -7,8 +7,8 @@ use super::values::{finite, positive};
 use anyhow::Context;
 use clap::Args;
 use cosim::master::InputTable;
-use cosim::output::{write_result_csv, ColumnKind, RealFormat};
 use cosim::system::{self, Algorithm, RunOptions};
+use results::{write_result_csv, ColumnKind, RealFormat};
 use std::path::PathBuf;
 
 /// Arguments of `cosim run`.

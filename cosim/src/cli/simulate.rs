@@ -11,9 +11,9 @@ use cosim::master::{
     first_non_finite, recorded_variables, simulate, simulate_with, FmuSlave, InputTable, Restart,
     SimulationSpec, Slave, SlaveSetup,
 };
-use cosim::output::{partial_path, write_result_csv, ColumnKind, PartialCsv, RealFormat};
 use fmi_import::{Fmu, OpenOptions};
 use model_description::{Variability, VariableKind};
+use results::{partial_path, write_result_csv, ColumnKind, PartialCsv, RealFormat};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 

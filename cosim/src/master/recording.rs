@@ -11,9 +11,9 @@
 //! in model-description order; Strings and a variable named `time` (the time column's name)
 //! have no column.
 
-use crate::output::ColumnKind;
 use fmi_import::{Fmu, ImportError, ValueType};
 use model_description::{Causality, ModelDescription, ScalarVariable};
+use results::ColumnKind;
 use std::collections::HashSet;
 
 /// How many states or variables FMPy records at most when an FMU has no outputs.

@@ -15,8 +15,8 @@ use super::design::set_values;
 use super::manifest::{Manifest, SWEEP_JSON};
 use super::outcome::SweepRow;
 use super::spec::SweepError;
-use crate::output::number::push_exact;
 use atomic_write::write_atomically;
+use results::number::push_exact;
 use std::path::Path;
 
 /// File name of the table in a results directory.

@@ -19,7 +19,7 @@ use std::sync::OnceLock;
 pub const FONT_PATH: &str = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 
 /// Family name the font is registered under.
-pub(crate) const FAMILY: &str = "sans-serif";
+pub const FAMILY: &str = "sans-serif";
 
 /// Image size of every plot in pixels.
 const SIZE: (u32, u32) = (1000, 750);
@@ -282,7 +282,7 @@ fn draw_trial_samples(
 }
 
 /// Smallest and largest finite value (0..1 if there is none).
-pub(crate) fn bounds(values: impl Iterator<Item = f64>) -> (f64, f64) {
+pub fn bounds(values: impl Iterator<Item = f64>) -> (f64, f64) {
     let (lo, hi) = values
         .filter(|v| v.is_finite())
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
@@ -297,7 +297,7 @@ pub(crate) fn bounds(values: impl Iterator<Item = f64>) -> (f64, f64) {
 
 /// Draws with `draw` on a white canvas rendered to a temporary PNG next to `path`, then
 /// renames it over `path`.
-pub(crate) fn render(
+pub fn render(
     path: &Path,
     draw: impl FnOnce(&DrawingArea<BitMapBackend<'_>, Shift>) -> Result<(), String>,
 ) -> Result<(), String> {

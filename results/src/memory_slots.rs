@@ -135,7 +135,7 @@ pub fn read_latest(path: &Path, base: &TrialMemory) -> Option<TrialMemory> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::output::results::tests::memory;
+    use crate::ilc_dir::tests::memory;
 
     #[test]
     fn the_newest_whole_slot_moves_the_base_forward() {

@@ -6,7 +6,7 @@
 //! with a single `write`, so a process killed at any instant leaves whole rows; a crash of
 //! the operating system may cut the rows that were not yet synced anywhere, or leave zeros
 //! in their place. [`scan_summary`] reads the rows up to the first damaged line and says
-//! where it is, so that a resume can drop it ([`super::results`]).
+//! where it is, so that a resume can drop it ([`crate::ilc_dir`]).
 
 use super::number::push_exact;
 use std::fs::{File, OpenOptions};
