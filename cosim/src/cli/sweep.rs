@@ -6,12 +6,13 @@ use super::values::{at_least_one, law_param, positive};
 use anyhow::Context;
 use clap::Args;
 use cosim::master::{Friction, Laws};
-use cosim::sweep::{
-    merge_shards, prepare_results_dir, run_sweep, worker_count, write_results, Design, Manifest,
-    ParamSpec, Shard, SweepPlan, SweepRow, SweepRun, SweepSummary,
-};
+use cosim::sweep::{run_sweep, worker_count, SweepPlan, SweepRun};
 use fmi_import::Fmu;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use param_sweep::{
+    merge_shards, prepare_results_dir, write_results, Design, Manifest, ParamSpec, Shard, SweepRow,
+    SweepSummary,
+};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::Instant;

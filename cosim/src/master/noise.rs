@@ -9,9 +9,9 @@
 //! resumed run sees the same noise as an uninterrupted one.
 
 use super::error::MasterError;
-use crate::sweep::SplitMix64;
+use param_sweep::SplitMix64;
 
-/// Gaussian measurement noise with standard deviations σ_q [rad] and σ_q̇ [rad/s].
+/// Gaussian measurement noise with standard deviations σ_q (rad) and σ_q̇ (rad/s).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MeasurementNoise {
     sigma_q: f64,
@@ -40,12 +40,12 @@ impl MeasurementNoise {
         })
     }
 
-    /// σ_q [rad].
+    /// σ_q (rad).
     pub fn sigma_q(&self) -> f64 {
         self.sigma_q
     }
 
-    /// σ_q̇ [rad/s].
+    /// σ_q̇ (rad/s).
     pub fn sigma_dq(&self) -> f64 {
         self.sigma_dq
     }

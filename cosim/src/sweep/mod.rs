@@ -1,9 +1,10 @@
 //! Parameter sweeps: one ILC experiment per parameter set, run in parallel, with the
-//! results in one CSV row per set.
+//! results in one CSV row per set. The designs of parameter sets (values, grids, Monte
+//! Carlo, shards) and the results files are the `param-sweep` crate's.
 //!
 //! # Parameters
 //!
-//! A sweep varies any number of parameters ([`ParamSpec`], parsed from `NAME=VALUES`):
+//! A sweep varies any number of parameters ([`ParamSpec`](param_sweep::ParamSpec), parsed from `NAME=VALUES`):
 //!
 //! - plant parameters: any Real parameter of the FMU by its variable name (`m1`,
 //!   `joint2.fc`, `joint1.beta1`, `solver.rtol`, ...), applied after the friction model
@@ -13,82 +14,17 @@
 //!   `ilc.kp2`, ... the gain of one joint (1-based), and `ilc.q_filter_hz` the Q-filter's
 //!   cut-off frequency.
 //!
-//! # Values
-//!
-//! - `NAME=V` — a constant;
-//! - `NAME=V1,V2,...` — a list of values: an axis of a grid, or with `--samples` each set
-//!   draws one of the values, each with probability 1/len (so a set may repeat a value, and
-//!   a few samples may all draw the same one);
-//! - `NAME=LO..HI:N` — N ≥ 2 equally spaced values from LO to HI (both included), grid only;
-//! - `NAME=LO..HI` — uniform in [LO, HI), Monte Carlo only;
-//! - `NAME=±P%` (or `+-P%`), optionally `:N` — the range base·(1 − P/100)..base·(1 + P/100)
-//!   around the parameter's default (the FMU's start value, or the paper's gain), resolved
-//!   to an absolute range when the sweep is set up.
-//!
-//! # Designs
-//!
-//! - Grid ([`Design::Grid`]): the cartesian product of every parameter's values, the first
-//!   `--param` varying slowest (nested loops in the order given). A list is one axis.
-//! - Monte Carlo ([`Design::MonteCarlo`], `--samples S --seed X`): S sets; set i draws
-//!   parameter j (in `--param` order) from the `d`-th output of SplitMix64 seeded with X,
-//!   d = i·P + j (P parameters, constants included), see [`SplitMix64`]. A range takes
-//!   LO + (HI − LO)·u with u = (output >> 11)·2⁻⁵³ ∈ [0, 1); a list takes the value at
-//!   ⌊u·len⌋. Integer arithmetic and one rounding per value make the sets identical on every
-//!   machine, and any set can be computed without the others (shards).
-//!
 //! # Running
 //!
 //! [`run_sweep`] opens nothing itself: one [`Fmu`](fmi_import::Fmu) is shared by all
 //! workers and every set gets its own fresh instance (`set<i>`) for all its trials, which is
 //! dropped when the set is done, so at most `jobs` instances live at once. The workers are
 //! `jobs` threads, but never more than the sets to run ([`worker_count`]): `--jobs 64` on a
-//! 2-set sweep starts 2. Sets are
-//! independent computations, so the results do not depend on `jobs` or on the order in
-//! which workers pick sets; rows are ordered by set index.
-//!
-//! # Shards
-//!
-//! `--shard K/N` ([`Shard`]) runs the sets whose index i satisfies i mod N = K − 1 (round
-//! robin, so that in a grid neighbouring — similarly expensive — sets go to different
-//! shards). `cosim sweep-merge` ([`merge_shards`]) joins the shard directories after
-//! checking that their `sweep.json` records the same spec hash, that the shards are
-//! disjoint and complete, and that each holds exactly its sets, each row with the parameter
-//! values the spec gives its set and finite numbers ([`read_sweep_csv`]).
-//!
-//! # Results
-//!
-//! `DIR/sweep.csv` ([`SweepRow`]), `DIR/sweep.json` ([`Manifest`]: the spec, its hash, the
-//! shard) and `DIR/sweep.png` ([`plot_sweep`]), each written atomically. `DIR` is created
-//! and checked ([`prepare_results_dir`]) before any set runs; an earlier sweep's files in it
-//! stay until the new ones replace them. A set is *converged* when
-//! error_l1(final)/error_l1(1) ≤ the threshold (default 1/500) and error_l1 does not increase
-//! from one trial to the next over the tail, the last ⌈trials/10⌉ trials (at least 2); see
-//! [`converged`].
+//! 2-set sweep starts 2. Sets are independent computations, so the results do not depend on
+//! `jobs` or on the order in which workers pick sets; rows are ordered by set index.
 
-mod design;
-mod manifest;
-mod merge;
-mod outcome;
-mod plot;
-mod prng;
-mod results;
 mod run;
-mod shard;
-mod spec;
-mod summary;
-mod table;
 mod target;
 
-pub use design::{Axis, Design, SweptParam};
-pub use manifest::{spec_hash, Manifest, SweepSpec, SWEEP_JSON};
-pub use merge::merge_shards;
-pub use outcome::{converged, tail_length, SetOutcome, SweepRow};
-pub use plot::plot_sweep;
-pub use prng::SplitMix64;
-pub use results::{prepare_results_dir, read_results, write_results, SWEEP_PNG};
 pub use run::{run_sweep, worker_count, SweepPlan, SweepRun};
-pub use shard::Shard;
-pub use spec::{ParamSpec, ParamValues, SweepError};
-pub use summary::SweepSummary;
-pub use table::{read_sweep_csv, write_sweep_csv, SWEEP_CSV};
 pub use target::{Gain, Target};

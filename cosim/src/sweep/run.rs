@@ -1,10 +1,5 @@
 //! Setting up a sweep ([`SweepPlan`]) and running its sets in parallel ([`run_sweep`]).
 
-use super::design::{set_count, set_values, Design, SweptParam};
-use super::manifest::SweepSpec;
-use super::outcome::SetOutcome;
-use super::shard::Shard;
-use super::spec::{ParamSpec, SweepError};
 use super::target::Target;
 use crate::master::{
     arm_experiment_with_law, arm_sensitivity_model, law_params, set_law_param, ArmIlcConfig,
@@ -12,6 +7,11 @@ use crate::master::{
 };
 use controller::{grid_steps, IlcSettings, PaperTrajectory, Trajectory};
 use fmi_import::Fmu;
+use param_sweep::SetOutcome;
+use param_sweep::Shard;
+use param_sweep::SweepSpec;
+use param_sweep::{set_count, set_values, Design, SweptParam};
+use param_sweep::{ParamSpec, SweepError};
 use rayon::prelude::*;
 use std::collections::BTreeMap;
 use std::convert::Infallible;

@@ -424,7 +424,7 @@ fn a_list_under_samples_draws_its_values_with_the_seeded_generator() {
     assert_eq!(read(&one.join("sweep.csv")), read(&three.join("sweep.csv")));
     // Set i draws m1 from output 2i of SplitMix64 seeded with 1 (m2 from output 2i + 1):
     // the value at ⌊u·2⌋ of the list.
-    let rng = cosim::sweep::SplitMix64::new(1);
+    let rng = param_sweep::SplitMix64::new(1);
     let expected: Vec<String> = (0..samples)
         .map(|i| ["4.5", "5.5"][(rng.nth_unit(2 * i) * 2.0) as usize].to_owned())
         .collect();

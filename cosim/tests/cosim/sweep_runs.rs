@@ -8,10 +8,9 @@
 
 use controller::{IlcSettings, LearningLaw, PaperTrajectory, Trajectory, TrialMemory, TrialRecord};
 use cosim::master::{arm_experiment, ArmIlcConfig, Friction, LawError, Laws, Restart};
-use cosim::sweep::{
-    run_sweep, Design, ParamSpec, SetOutcome, Shard, SweepPlan, SweepRow, SweepRun,
-};
+use cosim::sweep::{run_sweep, SweepPlan, SweepRun};
 use fmi_import::Fmu;
+use param_sweep::{Design, ParamSpec, SetOutcome, Shard, SweepRow};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;

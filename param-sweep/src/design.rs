@@ -1,8 +1,8 @@
 //! The sweep design: resolved parameter axes ([`Axis`]), grid or Monte Carlo ([`Design`]),
 //! and the values of parameter set i, computed from i alone.
 
-use super::prng::SplitMix64;
-use super::spec::{ParamSpec, ParamValues, SweepError};
+use crate::prng::SplitMix64;
+use crate::spec::{ParamSpec, ParamValues, SweepError};
 use serde::{Deserialize, Serialize};
 
 /// How parameter sets are formed (see the [module docs](super)).

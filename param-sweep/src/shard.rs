@@ -1,6 +1,6 @@
 //! [`Shard`]: the K-th of N disjoint slices of a sweep's sets.
 
-use super::spec::SweepError;
+use crate::spec::SweepError;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::str::FromStr;

@@ -1,6 +1,6 @@
 //! [`SweepSummary`]: the distribution of the reduction ratio over a sweep's sets.
 
-use super::outcome::SweepRow;
+use crate::outcome::SweepRow;
 
 /// Statistics of a sweep's rows.
 #[derive(Debug, Clone, PartialEq)]

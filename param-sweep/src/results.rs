@@ -1,11 +1,11 @@
 //! A sweep's results directory: `sweep.csv`, `sweep.json` and `sweep.png`, written and read
 //! together.
 
-use super::manifest::Manifest;
-use super::outcome::SweepRow;
-use super::plot::plot_sweep;
-use super::spec::SweepError;
-use super::table::{read_sweep_csv, write_sweep_csv, SWEEP_CSV};
+use crate::manifest::Manifest;
+use crate::outcome::SweepRow;
+use crate::plot::plot_sweep;
+use crate::spec::SweepError;
+use crate::table::{read_sweep_csv, write_sweep_csv, SWEEP_CSV};
 use atomic_write::remove_if_present;
 use std::path::Path;
 

@@ -1,10 +1,10 @@
 //! Joining the shards of a sweep ([`merge_shards`]).
 
-use super::manifest::Manifest;
-use super::outcome::SweepRow;
-use super::results::{read_results, write_results};
-use super::shard::Shard;
-use super::spec::SweepError;
+use crate::manifest::Manifest;
+use crate::outcome::SweepRow;
+use crate::results::{read_results, write_results};
+use crate::shard::Shard;
+use crate::spec::SweepError;
 use std::path::{Path, PathBuf};
 
 /// Reads the shard directories `dirs` and writes the whole sweep to `out` (table,

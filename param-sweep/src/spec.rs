@@ -36,9 +36,6 @@ pub enum SweepError {
     /// Shards that cannot be merged.
     #[error("cannot merge the shards: {0}")]
     Merge(String),
-    /// Opening or checking the FMU failed.
-    #[error(transparent)]
-    Fmu(#[from] fmi_import::ImportError),
     /// Writing a results file failed.
     #[error(transparent)]
     Write(#[from] atomic_write::WriteError),

@@ -11,10 +11,10 @@
 //! sweep's, every parameter cell is exactly the value the spec gives that set, and every
 //! number is finite.
 
-use super::design::set_values;
-use super::manifest::{Manifest, SWEEP_JSON};
-use super::outcome::SweepRow;
-use super::spec::SweepError;
+use crate::design::set_values;
+use crate::manifest::{Manifest, SWEEP_JSON};
+use crate::outcome::SweepRow;
+use crate::spec::SweepError;
 use atomic_write::write_atomically;
 use results::number::push_exact;
 use std::path::Path;
@@ -194,9 +194,9 @@ pub fn read_sweep_csv(path: &Path, manifest: &Manifest) -> Result<Vec<SweepRow>,
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sweep::design::{Axis, Design, SweptParam};
-    use crate::sweep::manifest::SweepSpec;
-    use crate::sweep::shard::Shard;
+    use crate::design::{Axis, Design, SweptParam};
+    use crate::manifest::SweepSpec;
+    use crate::shard::Shard;
 
     /// A 2 × 2 grid whose sets 0 and 3 are the rows of [`rows`].
     fn manifest() -> Manifest {

@@ -3,9 +3,9 @@
 //! others in red, the convergence threshold as a dashed line. Drawn with the result
 //! writers' plotting helpers (font, atomic rendering) of [`results::plots`].
 
-use super::design::Axis;
-use super::manifest::SweepSpec;
-use super::outcome::SweepRow;
+use crate::design::Axis;
+use crate::manifest::SweepSpec;
+use crate::outcome::SweepRow;
 use plotters::prelude::*;
 use results::plots::{bounds, font_available, render, FAMILY};
 use std::path::Path;

@@ -1,9 +1,9 @@
 //! `sweep.json`: the complete specification of a sweep ([`SweepSpec`]), its hash, and which
 //! shard of it a results directory holds ([`Manifest`]).
 
-use super::design::{set_count, Design, SweptParam};
-use super::shard::Shard;
-use super::spec::SweepError;
+use crate::design::{set_count, Design, SweptParam};
+use crate::shard::Shard;
+use crate::spec::SweepError;
 use atomic_write::write_atomically;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -135,7 +135,7 @@ impl Manifest {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sweep::design::Axis;
+    use crate::design::Axis;
 
     fn spec() -> SweepSpec {
         SweepSpec {
