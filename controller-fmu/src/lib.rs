@@ -15,7 +15,7 @@
 //! After `fmi2DoStep` to t (and at the start time), with the inputs y = (q, q̇) last set:
 //! k = round(t / h) (t must lie within 1e-9 · max(1, |t|) of k h, and k ≤ N where the
 //! table has N + 1 samples), t_k = k · h computed as `k as f64 * h`, and
-//! τ = [`controller::IlcController::step`]`(k, t_k, q, q̇)` =
+//! τ = [`controller::Controller::step`] of [`controller::IlcController`]`(k, t_k, q, q̇)` =
 //! v(t_k) + q̈_d(t_k) + Kp (q_d(t_k) − q) + Kv (q̇_d(t_k) − q̇): the same call, with the same
 //! k and t_k, that `cosim ilc` makes at step k, so a trial of the FMU reproduces the `cosim
 //! ilc` trial that used this memory bit for bit. Communication steps must each end at such

@@ -134,7 +134,7 @@ fn check_start(start: &BytesStart, doctype: bool) -> Result<(), String> {
 }
 
 /// Checks that `xml` (without a byte order mark) is well-formed XML 1.0, as far as quick-xml
-/// does not check it itself (see the [module docs](self)).
+/// does not check it itself (see the module docs of `well_formed`).
 pub fn check_well_formed(xml: &str) -> Result<(), NotWellFormed> {
     let fail = |offset: usize, message: String| NotWellFormed {
         position: Position::of_offset(xml, offset),

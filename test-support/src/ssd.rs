@@ -136,12 +136,12 @@ fn collect(dir: &Path, out: &mut Vec<PathBuf>) {
 }
 
 /// "Box": a Co-Simulation model description (1-based indices in brackets):
-/// inputs u [1], v [2] (Real, m); outputs y [3] (depends on u), z [4] (on nothing),
-/// w [5] (no dependencies attribute: on all inputs), n [6] (Integer), flag_out [7]
-/// (Boolean), e [8] (Enumeration Mode); inputs ni [9] (Integer), bi [10] (Boolean), ei [11]
-/// (Mode), eo [12] (Enumeration Other), speed [13] (m/s), mm [14] (mm); parameters k [15]
-/// (m, 0..10), mode [16] (Mode), count [17], flag [18], label [19], km [22] (mm);
-/// calculatedParameter cp [20]; local constant c [21].
+/// inputs u \[1\], v \[2\] (Real, m); outputs y \[3\] (depends on u), z \[4\] (on nothing),
+/// w \[5\] (no dependencies attribute: on all inputs), n \[6\] (Integer), flag_out \[7\]
+/// (Boolean), e \[8\] (Enumeration Mode); inputs ni \[9\] (Integer), bi \[10\] (Boolean), ei \[11\]
+/// (Mode), eo \[12\] (Enumeration Other), speed \[13\] (m/s), mm \[14\] (mm); parameters k \[15\]
+/// (m, 0..10), mode \[16\] (Mode), count \[17\], flag \[18\], label \[19\], km \[22\] (mm);
+/// calculatedParameter cp \[20\]; local constant c \[21\].
 pub const BOX: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="2.0" modelName="Box" guid="{box}">
   <CoSimulation modelIdentifier="Box" canHandleVariableCommunicationStepSize="true"/>

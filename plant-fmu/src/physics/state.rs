@@ -46,7 +46,7 @@ pub struct Outputs {
     pub tau_f: [f64; 2],
 }
 
-/// Work done by one call of [`Plant::step`].
+/// Work done by one call of [`Plant::step`](crate::physics::Plant::step).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct StepStats {
     /// Right-hand-side evaluations.
