@@ -80,6 +80,16 @@ pub enum ControllerError {
         /// Parser error (names line and column).
         source: serde_json::Error,
     },
+    /// The trial-memory file's content does not match the digest written with it.
+    #[error("trial memory file {path} was changed after it was written (its digest is {stored}, its content's {computed}); to use an edited memory on purpose, delete its \"digest\" line")]
+    MemoryEdited {
+        /// The file.
+        path: PathBuf,
+        /// The digest in the file.
+        stored: String,
+        /// The digest of its content.
+        computed: String,
+    },
     /// The trial memory's grid is inconsistent (lengths, step size, non-finite values).
     #[error("trial memory{} has an invalid grid: {reason}", path.as_ref().map(|p| format!(" {}", p.display())).unwrap_or_default())]
     MemoryGrid {

@@ -50,6 +50,10 @@ pub struct TrialMemory {
     /// [`crate::LearningLaw::linearise_about`]), so that a resume rebuilds the same model.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     linearised_about: Option<Vec<Vec<f64>>>,
+    /// [`TrialMemory::digest`] of the content, written by [`TrialMemory::to_json`] and
+    /// checked by [`TrialMemory::load`]; never kept in memory (`None` once loaded).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    digest: Option<String>,
 }
 
 impl TrialMemory {
@@ -63,6 +67,7 @@ impl TrialMemory {
             settings,
             feedforward: vec![vec![0.0; samples]; n_joints],
             linearised_about: None,
+            digest: None,
         };
         memory.validate()?;
         Ok(memory)
@@ -212,19 +217,48 @@ impl TrialMemory {
         Ok(())
     }
 
-    /// Saves the memory as JSON at `path`, atomically (temporary file in the same
-    /// directory, fsync, rename). Errors if a value is not finite.
+    /// Saves the memory as JSON at `path` ([`TrialMemory::to_json`]), atomically (temporary
+    /// file in the same directory, fsync, rename). Errors if a value is not finite.
     pub fn save(&self, path: &Path) -> Result<()> {
+        let json = self.to_json()?;
+        write_atomically(path, |out: &mut dyn Write| out.write_all(&json))
+            .map_err(ControllerError::from)
+    }
+
+    /// The memory as pretty JSON with its digest, as [`TrialMemory::save`] writes it and
+    /// [`TrialMemory::load`] reads it. Errors if a value is not finite.
+    pub fn to_json(&self) -> Result<Vec<u8>> {
         self.validate()?;
-        write_atomically(path, |out: &mut dyn Write| {
-            serde_json::to_writer_pretty(&mut *out, self)?;
-            out.write_all(b"\n")
-        })
-        .map_err(ControllerError::from)
+        let stamped = Self {
+            digest: Some(self.digest()),
+            ..self.clone()
+        };
+        let mut json = serde_json::to_vec_pretty(&stamped).expect("a validated memory serializes");
+        json.push(b'\n');
+        Ok(json)
+    }
+
+    /// The digest of the memory's content (every field but the digest itself):
+    /// `fnv1a64:` and the 64-bit FNV-1a hash, in hex, of its compact JSON. JSON numbers are
+    /// written as the shortest text that reads back to the same double, so a loaded memory
+    /// has the digest of the one saved exactly when no value was changed. It notices edits
+    /// and damage; it is not a signature (anyone can compute it).
+    pub fn digest(&self) -> String {
+        let content = Self {
+            digest: None,
+            ..self.clone()
+        };
+        let json = serde_json::to_vec(&content).expect("a validated memory serializes");
+        let hash = json.iter().fold(0xcbf2_9ce4_8422_2325_u64, |h, &b| {
+            (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+        });
+        format!("fnv1a64:{hash:016x}")
     }
 
     /// Loads a memory saved by [`TrialMemory::save`]. Errors name the file and say whether it
-    /// is missing, unreadable, not valid JSON (with line and column) or has an invalid grid.
+    /// is missing, unreadable, not valid JSON (with line and column), has an invalid grid,
+    /// or was changed after it was written (its digest does not match its content; a memory
+    /// without a digest, e.g. one written by hand, is taken as it is).
     pub fn load(path: &Path) -> Result<Self> {
         let text = atomic_write::read_to_string_capped(path, atomic_write::MAX_INPUT_FILE_BYTES)
             .map_err(|source| {
@@ -239,7 +273,7 @@ impl TrialMemory {
                     }
                 }
             })?;
-        let memory: Self =
+        let mut memory: Self =
             serde_json::from_str(&text).map_err(|source| ControllerError::MemoryJson {
                 path: path.to_owned(),
                 source,
@@ -251,6 +285,16 @@ impl TrialMemory {
             },
             other => other,
         })?;
+        if let Some(stored) = memory.digest.take() {
+            let computed = memory.digest();
+            if stored != computed {
+                return Err(ControllerError::MemoryEdited {
+                    path: path.to_owned(),
+                    stored,
+                    computed,
+                });
+            }
+        }
         Ok(memory)
     }
 

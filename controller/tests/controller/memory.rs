@@ -284,3 +284,74 @@ fn invalid_new_memories_are_rejected() {
         .chain(m.feedforward(1))
         .all(|&v| v == 0.0));
 }
+
+/// FNV-1a, 64 bits, written from its definition (offset basis and prime of Fowler, Noll
+/// and Vo); checked below against two of their published test vectors.
+fn fnv1a64(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
+        (h ^ u64::from(b)).wrapping_mul(0x100_0000_01b3)
+    })
+}
+
+#[test]
+fn the_digest_is_fnv1a_of_the_compact_json_without_it() {
+    assert_eq!(fnv1a64(b""), 0xcbf2_9ce4_8422_2325);
+    assert_eq!(fnv1a64(b"a"), 0xaf63_dc4c_8601_ec8c);
+    let pretty = String::from_utf8(sample_memory().to_json().unwrap()).unwrap();
+    // The file's own text without its digest line, minified (no string holds white space).
+    let (digest_line, rest): (Vec<&str>, Vec<&str>) = pretty
+        .lines()
+        .partition(|l| l.trim_start().starts_with("\"digest\""));
+    let stored = digest_line[0].split('"').nth(3).unwrap();
+    let mut text: String = rest.concat().split_whitespace().collect();
+    // The line before the digest ends with the comma that separated it.
+    text = text.replace(",}", "}");
+    assert!(
+        text.starts_with("{\"format\":") && text.ends_with("]]}"),
+        "{text}"
+    );
+    assert_eq!(stored, format!("fnv1a64:{:016x}", fnv1a64(text.as_bytes())));
+}
+
+#[test]
+fn an_edited_memory_is_noticed_and_one_without_digest_is_taken() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("memory.json");
+    let m = sample_memory();
+    m.save(&path).unwrap();
+    let good = fs::read_to_string(&path).unwrap();
+    assert!(good.contains("\"digest\": \"fnv1a64:"), "{good}");
+
+    // Reformatted but equal: the digest is of the content, not of the text.
+    let value: serde_json::Value = serde_json::from_str(&good).unwrap();
+    fs::write(&path, value.to_string()).unwrap();
+    assert_eq!(TrialMemory::load(&path).unwrap(), m);
+
+    // A lowered trial count and one changed sample are both noticed, naming the file.
+    for edit in [good.replacen("\"trials\": 3", "\"trials\": 2", 1), {
+        let mut v: serde_json::Value = serde_json::from_str(&good).unwrap();
+        v["feedforward"][1][500] = serde_json::json!(0.25);
+        v.to_string()
+    }] {
+        assert_ne!(edit, good);
+        fs::write(&path, &edit).unwrap();
+        let err = TrialMemory::load(&path).unwrap_err();
+        assert!(
+            matches!(err, ControllerError::MemoryEdited { .. }),
+            "{err:?}"
+        );
+        let msg = err.to_string();
+        assert!(
+            msg.contains("memory.json") && msg.contains("digest"),
+            "{msg}"
+        );
+    }
+
+    // Without its digest (the user's explicit choice, or a memory written by hand) the
+    // edited memory is taken as it is.
+    let mut v: serde_json::Value = serde_json::from_str(&good).unwrap();
+    v.as_object_mut().unwrap().remove("digest");
+    v["trials"] = serde_json::json!(2);
+    fs::write(&path, v.to_string()).unwrap();
+    assert_eq!(TrialMemory::load(&path).unwrap().trials(), 2);
+}

@@ -265,7 +265,8 @@ impl ControllerExport {
             .description_for(memory)?
             .to_xml()
             .map_err(|e| ExportError::Memory(format!("cannot write the model description: {e}")))?;
-        let json = serde_json::to_vec_pretty(memory)
+        let json = memory
+            .to_json()
             .map_err(|e| ExportError::Memory(format!("cannot write the memory: {e}")))?;
         let mut zip = ZipArchive::new(Cursor::new(self.archive.as_slice()))
             .map_err(|e| template(e.to_string()))?;
