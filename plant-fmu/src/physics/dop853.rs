@@ -10,7 +10,7 @@
 //! state reproduces the run bit for bit; the ODE crates drive their own loop and keep that state
 //! private. The tableau is the published one (the same numbers as in Hairer's `dop853.f`).
 
-use super::rk::{combine, step_factor, DenseOutput, PairStep, Tolerance};
+use super::rk::{combine, explicit_stages, step_factor, DenseOutput, PairStep, Tolerance};
 
 /// One step of the method: the stages, the new state and the error estimate.
 pub(crate) struct Step<const N: usize> {
@@ -46,10 +46,7 @@ impl<const N: usize> PairStep<N> for Step<N> {
     ) -> Self {
         let mut k = [[0.0; N]; 16];
         k[0] = *k1;
-        for i in 1..12 {
-            let yi = combine(y0, h, &A[i][..i], &k[..i]);
-            k[i] = f(&yi);
-        }
+        explicit_stages(f, y0, h, &A, &mut k, 1..12);
         let y1 = combine(y0, h, &A[12][..12], &k[..12]);
         let (mut e5, mut e3) = (0.0, 0.0);
         for n in 0..N {
@@ -93,10 +90,7 @@ impl<const N: usize> PairStep<N> for Step<N> {
     fn dense(&mut self, f: &mut impl FnMut(&[f64; N]) -> [f64; N], f1: &[f64; N]) -> Dense<N> {
         let h = self.h;
         self.k[12] = *f1;
-        for i in 13..16 {
-            let yi = combine(&self.y0, h, &A[i][..i], &self.k[..i]);
-            self.k[i] = f(&yi);
-        }
+        explicit_stages(f, &self.y0, h, &A, &mut self.k, 13..16);
         let mut r = [[0.0; N]; 7];
         for n in 0..N {
             let dy = self.y1[n] - self.y0[n];

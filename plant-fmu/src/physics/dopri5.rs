@@ -7,7 +7,7 @@
 //! next step starts from and the dense output reuses: the cheaper pair when the communication
 //! interval, not the tolerance, limits the step (see [`super::SolverMethod`]).
 
-use super::rk::{combine, step_factor, DenseOutput, PairStep, Tolerance};
+use super::rk::{combine, explicit_stages, step_factor, DenseOutput, PairStep, Tolerance};
 
 /// One step: the seven stages (the last is f(y1)), the new state and the error estimate.
 pub(crate) struct Step<const N: usize> {
@@ -40,10 +40,7 @@ impl<const N: usize> PairStep<N> for Step<N> {
     ) -> Self {
         let mut k = [[0.0; N]; 7];
         k[0] = *k1;
-        for i in 1..6 {
-            let yi = combine(y0, h, &A[i][..i], &k[..i]);
-            k[i] = f(&yi);
-        }
+        explicit_stages(f, y0, h, &A, &mut k, 1..6);
         let y1 = combine(y0, h, &B, &k[..6]);
         k[6] = f(&y1);
         let mut sum = 0.0;

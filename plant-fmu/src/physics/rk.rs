@@ -79,6 +79,23 @@ pub(crate) fn combine<const N: usize>(
     y
 }
 
+/// Evaluates stages `stages` of an explicit Runge-Kutta method into `k`:
+/// k_i = f(y0 + h Σ_{j<i} a_ij k_j), with row i of `a` holding a_ij for j < i and the stages
+/// before `stages.start` already in `k`.
+pub(crate) fn explicit_stages<const N: usize, const C: usize>(
+    f: &mut impl FnMut(&[f64; N]) -> [f64; N],
+    y0: &[f64; N],
+    h: f64,
+    a: &[[f64; C]],
+    k: &mut [[f64; N]],
+    stages: std::ops::Range<usize>,
+) {
+    for i in stages {
+        let yi = combine(y0, h, &a[i][..i], &k[..i]);
+        k[i] = f(&yi);
+    }
+}
+
 /// Hairer's step-size factor for error norm `err` of a method whose error estimate is of
 /// order `q` (safety factor 0.9, at least 5 times smaller, at most `max` times larger).
 pub(crate) fn step_factor(err: f64, q: f64, max: f64) -> f64 {
