@@ -10,7 +10,7 @@ use std::fs::{self, File, OpenOptions};
 use std::io::{self, Read, Write};
 use std::path::{Path, PathBuf};
 
-use super::unpacked::UnpackedDir;
+use super::unpacked::{self, UnpackedDir};
 use zip::ZipArchive;
 
 use super::error::{ImportError, Result};
@@ -74,13 +74,21 @@ pub fn unpack(path: &Path, limits: &ArchiveLimits) -> Result<UnpackedDir> {
         });
     }
     let dir = tempfile::Builder::new()
-        .prefix("ilcosim-fmu-")
+        .prefix(&unpacked::prefix())
         .tempdir()
         .map(UnpackedDir::new)
         .map_err(|source| ImportError::Io {
             path: std::env::temp_dir(),
             source,
         })?;
+    if let (Some(temp), Ok(meta)) = (dir.path().parent(), fs::metadata(dir.path())) {
+        for stale in unpacked::remove_stale(temp, std::os::unix::fs::MetadataExt::uid(&meta)) {
+            log::info!(
+                "removed {}: an unpacked archive of a process that ended without removing it",
+                stale.display()
+            );
+        }
+    }
     check_headers(&mut archive, path, limits)?;
     let mut total = 0u64;
     for index in 0..archive.len() {

@@ -2,16 +2,20 @@
 //! are computed and become `FILE` only when the run completes; a failing fmi2Terminate or a
 //! crash in fmi2FreeInstance after a complete run keeps the complete results and exits
 //! non-zero; an earlier `FILE` never passes for a failed run's; an FMU calling exit() inside
-//! fmi2DoStep is reported with a non-zero status.
+//! fmi2DoStep is reported with a non-zero status; the unpacked copy of an FMU that crashed
+//! the process is removed by the next run.
 
 use std::path::Path;
 use std::process::Command;
 
 use test_support::stub::{compile_stub, stub_description, stub_fmu_with, stub_library};
 
-/// Exit status and stderr of `cosim simulate fmu --stop 0.1 --step 0.01 --out out.csv` in `dir`.
+/// Exit status and stderr of `cosim simulate fmu --stop 0.1 --step 0.01 --out out.csv` in `dir`,
+/// with `dir/tmp` as the temporary directory.
 fn simulate(fmu: &Path, dir: &Path) -> (Option<i32>, String) {
+    std::fs::create_dir_all(dir.join("tmp")).unwrap();
     let out = Command::new(env!("CARGO_BIN_EXE_cosim"))
+        .env("TMPDIR", dir.join("tmp"))
         .arg("simulate")
         .arg(fmu)
         .args(["--stop", "0.1", "--step", "0.01", "--out", "out.csv"])
@@ -111,4 +115,34 @@ fn an_earlier_result_is_removed_when_the_run_fails_early() {
     let (status, stderr) = simulate(&fmu, dir.path());
     assert_eq!(status, Some(1), "{stderr}");
     assert!(!dir.path().join("out.csv").exists());
+}
+
+/// The unpacked FMUs in `dir/tmp`.
+fn unpacked(dir: &Path) -> Vec<String> {
+    std::fs::read_dir(dir.join("tmp"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|name| name.starts_with("ilcosim-fmu-"))
+        .collect()
+}
+
+#[test]
+fn the_copy_a_crash_left_is_removed_by_the_next_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let library = compile_stub(&["-DSTUB_CRASH_IN_DOSTEP=0.055"]);
+    let crash = stub_fmu_with(dir.path(), "Crash.fmu", &stub_description(), &library);
+    let (status, stderr) = simulate(&crash, dir.path());
+    assert_eq!(status, None, "a segfault kills cosim in process: {stderr}");
+    let left = unpacked(dir.path());
+    assert_eq!(
+        left.len(),
+        1,
+        "the crash leaves its unpacked copy: {left:?}"
+    );
+
+    let good = stub_fmu_with(dir.path(), "Good.fmu", &stub_description(), stub_library());
+    let (status, stderr) = simulate(&good, dir.path());
+    assert_eq!(status, Some(0), "{stderr}");
+    assert_complete(&dir.path().join("out.csv"));
+    assert_eq!(unpacked(dir.path()), Vec::<String>::new(), "{stderr}");
 }
