@@ -9,7 +9,8 @@
 //!
 //! G is linearised about v = 0 (trial 1), or about the feedforward of MEMORY.json. With
 //! `--timing` only the build times are measured (`cargo xtask bench` runs that), and the
-//! last line reads `g_build_s ONE ALL WORKERS` for the bench's table.
+//! last line reads `g_build_s WORKERS ONE_1 ALL_1 ONE_2 ALL_2 ...`, the seconds of each
+//! alternating pair (1 worker, then all), for the bench's table.
 
 use controller::{IlcSettings, PaperTrajectory, TrialMemory};
 use cosim::master::{
@@ -56,9 +57,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         delta_table(&build, &relative, all)?;
     }
     let (mut one, mut many) = (Vec::new(), Vec::new());
+    let mut pairs = String::new();
     for _ in 0..3 {
         one.push(build(1e-4, Difference::Forward, 1)?.1.as_secs_f64());
         many.push(build(1e-4, Difference::Forward, all)?.1.as_secs_f64());
+        pairs += &format!(" {} {}", one[one.len() - 1], many[many.len() - 1]);
     }
     let median = |v: &mut Vec<f64>| {
         v.sort_by(f64::total_cmp);
@@ -69,7 +72,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "G build (forward, δ = 1e-4): 1 worker {t1:.3} s, {all} workers {tn:.3} s, ratio {:.2}",
         t1 / tn
     );
-    println!("g_build_s {t1} {tn} {all}");
+    println!("g_build_s {all}{pairs}");
     Ok(())
 }
 

@@ -36,10 +36,12 @@ commands:
                    install what the build needs as setup does (libclang-dev, fonts-dejavu-core),
                    build the FMU and cosim, run ILC for the paper's two friction cases into
                    results/ and print the errors of trials 1, 10, 50, 100 (N defaults to 100)
-  bench [--quick] [--only ilc]
-                   benchmarks (criterion, FMPy, scipy, cosim sweep, cosim ilc) and one table
-                   of the performance ratios of docs/performance.md; --quick runs in under a
-                   minute; --only ilc runs only the rows of cosim ilc (8 and 9)
+  bench [--quick] [--only ilc|learning|isolate]
+                   benchmarks (criterion, FMPy, scipy, cosim sweep, cosim ilc, norm-optimal
+                   ILC's model and law, cosim simulate --isolate) and one table of the
+                   performance ratios of docs/performance.md; --quick runs shorter
+                   measurements; --only runs only the rows of cosim ilc (8, 9), of norm-optimal
+                   ILC (learning: 10, 11) or of the isolated FMU (12)
   fuzz [--seconds S] [--runs N] [--target NAME]
                    run the cargo-fuzz targets of fuzz/ for S seconds each (default 60)
                    or N executions each, installing cargo-fuzz if missing; the targets:

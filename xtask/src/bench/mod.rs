@@ -1,5 +1,5 @@
-//! `cargo xtask bench [--quick] [--only ilc]`: the performance figures of issues 6 and 20 side
-//! by side in one table.
+//! `cargo xtask bench [--quick] [--only ilc|learning|isolate]`: the performance figures of
+//! issues 6 and 20 side by side in one table.
 //!
 //! Runs, in order (figures go to `<target>/bench/`):
 //!
@@ -16,22 +16,37 @@
 //!    equations (`fmpy.txt`);
 //! 4. `cosim sweep` (release build) on 1 worker and on all cores in alternating pairs, timed
 //!    by the sweep itself (its `ran N sets in T s ...; peak RSS K kB` line) and checked to
-//!    give the same `sweep.csv`; ratio 5 is the median of the pair ratios;
+//!    give the same `sweep.csv`; ratio 5 is the median of the pair ratios
+//!    ([`rows_standard`]: rows 1 to 7);
 //! 5. `cosim ilc --friction stribeck --trials 1000` (release build, wall time of the process)
 //!    and the same trials in process (`cargo bench -p ilcosim-tests --bench ilc_batch`, which
 //!    times the trials alone), in alternating pairs, checked to end with the same error_l1
 //!    bit for bit: ratio 8; and `cosim ilc --q-filter 50` with 1000 and 2000 trials in
 //!    alternating pairs: ratio 9, the growth (the Q-filter keeps the law from diverging).
-//!    `--only ilc` runs only these rows;
+//!    `--only ilc` runs only these rows ([`rows_ilc`]);
 //! 6. the `fd_sensitivity` example of cosim with `--timing`: one build of norm-optimal ILC's
-//!    sensitivity G on 1 worker and on all cores, 3 alternating pairs (row 10).
+//!    sensitivity G on 1 worker and on all cores, 3 alternating pairs (row 10); and the
+//!    `norm_optimal_cost` example of the controller crate: the law's GᵀG and ‖G‖², its first
+//!    update (the Cholesky factor of GᵀG + rI, the solve) and a later update on a G of the
+//!    reference experiment's size (1 s at the FMU's default step, 2 joints), on 1 and on 2
+//!    workers in alternating pairs, checked to give the same update bit for bit (row 11).
+//!    `--only learning` runs only these rows ([`rows_learning`]);
+//! 7. `cosim simulate` with and without `--isolate` (the FMU in a child process) on the
+//!    default experiment and on a 20 s one, alternating, checked to write the same CSV: the
+//!    cost per communication step of each (the difference of wall times over the difference
+//!    of steps) and their ratio, the median of the pair ratios, beside FMPy's per-step cost of
+//!    row 6 when this run measured it (row 12). `--only isolate` runs only this row
+//!    ([`rows_isolate`]).
 //!
 //! Then prints the table of medians and ratios against the issue's targets and writes it to
 //! `<target>/bench/table.txt`. `--quick` shortens every measurement (criterion: 0.5 s warm-up,
-//! 1.5 s measurement, 10 samples; fewer FMPy repetitions; the sweeps as in the full run) to
-//! finish in well under a minute once everything is built; its figures are noisier.
+//! 1.5 s measurement, 10 samples; fewer FMPy repetitions; 3 pairs instead of 5 for rows 11 and
+//! 12; the sweeps as in the full run) to finish in well under a minute once everything is
+//! built; its figures are noisier.
 
+mod experiment;
 mod rows_ilc;
+mod rows_isolate;
 mod rows_learning;
 mod rows_standard;
 mod stats;
@@ -40,6 +55,8 @@ use crate::fmu;
 use crate::util::{self, Workspace};
 use anyhow::{bail, Context, Result};
 use std::fmt::Write as _;
+use std::process::{Command, Stdio};
+use std::time::Instant;
 
 /// Options of `cargo xtask bench`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -58,6 +75,32 @@ pub enum Rows {
     All,
     /// Only the rows of `cosim ilc` (8 and 9; `--only ilc`).
     Ilc,
+    /// Only the rows of norm-optimal ILC's model and law (10 and 11; `--only learning`).
+    Learning,
+    /// Only the row of `cosim simulate --isolate` (12; `--only isolate`).
+    Isolate,
+}
+
+impl Rows {
+    /// The `--only` values, with what each runs.
+    const ONLY: [(&'static str, Rows); 3] = [
+        ("ilc", Rows::Ilc),
+        ("learning", Rows::Learning),
+        ("isolate", Rows::Isolate),
+    ];
+
+    /// Whether this selection runs the rows of `group`.
+    fn runs(self, group: Rows) -> bool {
+        self == Rows::All || self == group
+    }
+
+    /// The `--only` value of this selection, if any.
+    fn only_name(self) -> Option<&'static str> {
+        Self::ONLY
+            .iter()
+            .find(|(_, rows)| *rows == self)
+            .map(|(name, _)| *name)
+    }
 }
 
 /// Parses the arguments after `bench`.
@@ -67,14 +110,21 @@ pub fn parse(rest: &[String]) -> Result<Options> {
     while let Some(arg) = args.next() {
         match arg.as_str() {
             "--quick" => options.quick = true,
-            "--only" => match args.next().map(String::as_str) {
-                Some("ilc") => options.rows = Rows::Ilc,
-                other => bail!(
-                    "bench: --only takes `ilc` (the rows of cosim ilc), got {}",
-                    other.map_or("nothing".to_owned(), |o| format!("`{o}`"))
-                ),
-            },
-            other => bail!("bench: unknown argument `{other}` (expected --quick or --only ilc)"),
+            "--only" => {
+                let value = args.next().map(String::as_str);
+                match Rows::ONLY.iter().find(|(name, _)| Some(*name) == value) {
+                    Some((_, rows)) => options.rows = *rows,
+                    None => bail!(
+                        "bench: --only takes `ilc` (rows 8, 9), `learning` (10, 11) or \
+                         `isolate` (12), got {}",
+                        value.map_or("nothing".to_owned(), |o| format!("`{o}`"))
+                    ),
+                }
+            }
+            other => bail!(
+                "bench: unknown argument `{other}` (expected --quick or --only \
+                 ilc|learning|isolate)"
+            ),
         }
     }
     Ok(options)
@@ -93,11 +143,10 @@ pub fn run(ws: &Workspace, options: Options) -> Result<()> {
         t,
         "cargo xtask bench{}{}: {}, {cores} cores (nproc)",
         if options.quick { " --quick" } else { "" },
-        if options.rows == Rows::Ilc {
-            " --only ilc"
-        } else {
-            ""
-        },
+        options
+            .rows
+            .only_name()
+            .map_or(String::new(), |name| format!(" --only {name}")),
         stats::cpu_model()
     );
     let _ = writeln!(
@@ -108,8 +157,18 @@ pub fn run(ws: &Workspace, options: Options) -> Result<()> {
     if options.rows == Rows::All {
         rows_standard::standard_rows(ws, options, &fmu, &cosim, &out, &mut t)?;
     }
-    rows_ilc::ilc_rows(ws, &cosim, &fmu, &out, &mut t)?;
-    rows_learning::g_build_row(ws, &fmu, &mut t)?;
+    if options.rows.runs(Rows::Ilc) {
+        rows_ilc::ilc_rows(ws, &cosim, &fmu, &out, &mut t)?;
+    }
+    if options.rows.runs(Rows::Learning) {
+        rows_learning::g_build_row(ws, &fmu, &mut t)?;
+        rows_learning::law_update_row(ws, options, &fmu, &out, &mut t)?;
+    }
+    if options.rows.runs(Rows::Isolate) {
+        // FMPy's per-step figure of row 6 when this run measured it.
+        let fmpy = (options.rows == Rows::All).then(|| out.join("fmpy.txt"));
+        rows_isolate::isolate_row(options, &cosim, &fmu, fmpy.as_deref(), &out, &mut t)?;
+    }
     print!("{t}");
     util::write_atomic(&out.join("table.txt"), t.as_bytes())?;
     eprintln!(
@@ -119,9 +178,82 @@ pub fn run(ws: &Workspace, options: Options) -> Result<()> {
     Ok(())
 }
 
+/// What a finished benchmark process printed, and how long it ran.
+struct Captured {
+    stdout: String,
+    stderr: String,
+    /// Wall time, as a user waits for it.
+    seconds: f64,
+    /// CPU time (user + system) of the process and of the children it waited for, to the
+    /// kernel's 10 ms tick.
+    cpu_seconds: f64,
+}
+
+/// The CPU time (user + system) of this process's waited-for children so far: `cutime` and
+/// `cstime` of /proc/self/stat, in USER_HZ = 100 ticks a second.
+fn children_cpu_seconds() -> Result<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").context("cannot read /proc/self/stat")?;
+    children_cpu_of(&stat).with_context(|| format!("cannot read /proc/self/stat: `{stat}`"))
+}
+
+/// `cutime` + `cstime` (fields 16 and 17) of a /proc/PID/stat line, in seconds.
+fn children_cpu_of(stat: &str) -> Option<f64> {
+    // The command name (field 2) is in parentheses and may hold spaces; field 3 follows it.
+    let fields: Vec<&str> = stat.rsplit_once(')')?.1.split_whitespace().collect();
+    let ticks = |field: usize| fields.get(field - 3)?.parse::<u64>().ok();
+    Some((ticks(16)? + ticks(17)?) as f64 / 100.0)
+}
+
+/// Runs `cmd` (echoed first) with its output captured and times it (wall and CPU); errors
+/// name the command and quote its standard error.
+fn captured(cmd: &mut Command) -> Result<Captured> {
+    let line = util::describe(cmd);
+    eprintln!("+ {line}");
+    cmd.stdout(Stdio::piped()).stderr(Stdio::piped());
+    let cpu_before = children_cpu_seconds()?;
+    let start = Instant::now();
+    let output = cmd
+        .output()
+        .with_context(|| format!("cannot start `{line}`"))?;
+    let seconds = start.elapsed().as_secs_f64();
+    let cpu_seconds = children_cpu_seconds()? - cpu_before;
+    let stderr = String::from_utf8_lossy(&output.stderr).into_owned();
+    if !output.status.success() {
+        bail!("`{line}` failed ({}): {stderr}", output.status);
+    }
+    Ok(Captured {
+        stdout: String::from_utf8_lossy(&output.stdout).into_owned(),
+        stderr,
+        seconds,
+        cpu_seconds,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_cpu_time_of_children_is_read_from_proc_stat() {
+        // pid (comm) state ppid ... utime stime cutime cstime ...: cutime 250, cstime 30 ticks.
+        let stat = "17 (a b) c) R 1 17 17 0 -1 4194304 128 0 0 0 7 3 250 30 20 0 1 0 1155527";
+        assert_eq!(children_cpu_of(stat), Some(2.8));
+        assert_eq!(children_cpu_of("17 (x) R 1 2"), None);
+        assert_eq!(children_cpu_of("no parenthesis"), None);
+        // A child that burns CPU shows up once it is waited for.
+        let before = children_cpu_seconds().unwrap();
+        let run = captured(
+            Command::new("sh").args(["-c", "i=0; while [ $i -lt 300000 ]; do i=$((i+1)); done"]),
+        )
+        .unwrap();
+        let cpu = children_cpu_seconds().unwrap() - before;
+        assert!(
+            cpu >= 0.02 && (run.cpu_seconds - cpu).abs() < 1e-9,
+            "{cpu} {}",
+            run.cpu_seconds
+        );
+        assert!(run.seconds > 0.0);
+    }
 
     #[test]
     fn options_parse() {
@@ -131,14 +263,24 @@ mod tests {
             rows: Rows::All,
         };
         assert_eq!(parse(&["--quick".into()]).unwrap(), quick);
-        let ilc = parse(&["--only".into(), "ilc".into()]).unwrap();
-        assert_eq!(ilc.rows, Rows::Ilc);
+        for (name, rows) in [
+            ("ilc", Rows::Ilc),
+            ("learning", Rows::Learning),
+            ("isolate", Rows::Isolate),
+        ] {
+            let only = parse(&["--only".into(), name.into()]).unwrap();
+            assert_eq!(only.rows, rows);
+            assert_eq!(rows.only_name(), Some(name));
+            assert!(rows.runs(rows) && Rows::All.runs(rows) && !rows.runs(Rows::All));
+        }
+        assert_eq!(Rows::All.only_name(), None);
+        assert!(!Rows::Ilc.runs(Rows::Learning));
         let err = parse(&["--fast".into()]).unwrap_err().to_string();
         assert!(err.contains("unknown argument `--fast`"), "{err}");
         for rest in [&["--only"][..], &["--only", "sweep"]] {
             let rest: Vec<String> = rest.iter().map(|s| s.to_string()).collect();
             let err = parse(&rest).unwrap_err().to_string();
-            assert!(err.contains("--only takes `ilc`"), "{err}");
+            assert!(err.contains("--only takes `ilc` (rows 8, 9)"), "{err}");
         }
     }
 }

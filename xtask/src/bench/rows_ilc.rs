@@ -1,14 +1,14 @@
 //! Rows 8 and 9 (issue 20): `cosim ilc` against its trials in process, and 2000 against
 //! 1000 trials.
 
+use super::captured;
 use super::stats::{listed, median, pair_ratios, row, verdict, Figures};
 use crate::demo::{parse_summary, TrialErrors};
 use crate::util::{self, Workspace};
 use anyhow::{bail, Context, Result};
 use std::fmt::Write as _;
 use std::path::Path;
-use std::process::{Command, Stdio};
-use std::time::Instant;
+use std::process::Command;
 
 /// Trials of row 8: issue 20's `cosim ilc --friction stribeck --trials 1000`.
 const ILC_TRIALS: u64 = 1000;
@@ -45,23 +45,9 @@ fn cosim_ilc(cosim: &Path, fmu: &Path, out: &Path, trials: u64, extra: &[&str]) 
         .arg(fmu)
         .args(extra)
         .arg("--out")
-        .arg(out)
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped());
+        .arg(out);
+    let seconds = captured(&mut cmd)?.seconds;
     let line = util::describe(&cmd);
-    eprintln!("+ {line}");
-    let start = Instant::now();
-    let output = cmd
-        .output()
-        .with_context(|| format!("cannot start `{line}`"))?;
-    let seconds = start.elapsed().as_secs_f64();
-    if !output.status.success() {
-        bail!(
-            "`{line}` failed ({}): {}",
-            output.status,
-            String::from_utf8_lossy(&output.stderr)
-        );
-    }
     let path = out.join("summary.csv");
     let text = std::fs::read_to_string(&path)
         .with_context(|| format!("`{line}` wrote no {}", path.display()))?;

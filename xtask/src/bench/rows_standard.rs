@@ -2,12 +2,12 @@
 //! on the same computations, and `cosim sweep` on 1 worker and on all.
 
 use super::stats::{median, pair_ratios, row, verdict, Figures};
-use super::Options;
+use super::{captured, Options};
 use crate::util::{self, Workspace};
 use anyhow::{bail, Context, Result};
 use std::fmt::Write as _;
 use std::path::Path;
-use std::process::{Command, Stdio};
+use std::process::Command;
 
 /// One timed `cosim sweep` run.
 struct SweepRun {
@@ -38,22 +38,15 @@ fn sweep(cosim: &Path, fmu: &Path, out: &Path, jobs: usize) -> Result<SweepRun> 
         ])
         .args(["--samples", &samples, "--seed", "1", "--trials", &trials])
         .args(["--jobs", &jobs.to_string(), "--out"])
-        .arg(out)
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped());
-    let line = util::describe(&cmd);
-    eprintln!("+ {line}");
-    let output = cmd
-        .output()
-        .with_context(|| format!("cannot start `{line}`"))?;
-    let stderr = String::from_utf8_lossy(&output.stderr);
-    if !output.status.success() {
-        bail!("`{line}` failed ({}): {stderr}", output.status);
-    }
+        .arg(out);
+    let stderr = captured(&mut cmd)?.stderr;
     let timing = stderr
         .lines()
         .find(|l| l.starts_with("sweep: ran "))
-        .with_context(|| format!("`{line}` printed no `sweep: ran` line: {stderr}"))?;
+        .with_context(|| {
+            let line = util::describe(&cmd);
+            format!("`{line}` printed no `sweep: ran` line: {stderr}")
+        })?;
     let number_after = |marker: &str| -> Result<f64> {
         timing
             .split(marker)
