@@ -77,6 +77,16 @@ fn per_step_and_once(short: &SimulateRun, long: &SimulateRun) -> Result<(f64, f6
     ))
 }
 
+/// FMPy's cost per step in µs from row 6's figures: its whole `simulate_fmu` run over its
+/// steps (the rows after the start row).
+fn fmpy_step_us(p: &Figures) -> Result<f64> {
+    let steps = p.get("fmpy.simulate_rows")? - 1.0;
+    if steps < 1.0 {
+        bail!("fmpy.simulate_fmu recorded {} rows, no step", steps + 1.0);
+    }
+    Ok(p.get("fmpy.simulate_s")? * 1e6 / steps)
+}
+
 /// Row 12, appended to `t`; `fmpy` is row 6's figure file when this run wrote it.
 pub(super) fn isolate_row(
     options: Options,
@@ -139,8 +149,7 @@ pub(super) fn isolate_row(
     );
     let fmpy_note = match fmpy {
         Some(file) => {
-            let p = Figures::read(file)?;
-            let us_py = p.get("fmpy.simulate_s")? * 1e6 / (p.get("fmpy.simulate_rows")? - 1.0);
+            let us_py = fmpy_step_us(&Figures::read(file)?)?;
             format!(
                 "; fmpy.simulate_fmu in process (row 6, its whole run over its steps) {us_py:.2} \
                  µs per step, {:.2}x the isolated step",
@@ -171,6 +180,7 @@ pub(super) fn isolate_row(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::util::testutil::Scratch;
 
     fn run(seconds: f64, steps: usize) -> SimulateRun {
         let rows: String = (0..=steps).map(|k| format!("{k},0\n")).collect();
@@ -179,6 +189,20 @@ mod tests {
             cpu_seconds: seconds / 2.0,
             csv: format!("time,q1\n{rows}"),
         }
+    }
+
+    #[test]
+    fn fmpys_step_is_its_run_over_its_steps() {
+        let dir = Scratch::new();
+        let file = dir.path().join("fmpy.txt");
+        std::fs::write(&file, "fmpy.simulate_s 0.0125\nfmpy.simulate_rows 1001\n").unwrap();
+        let us = fmpy_step_us(&Figures::read(&file).unwrap()).unwrap();
+        assert!((us - 12.5).abs() < 1e-9, "{us}");
+        std::fs::write(&file, "fmpy.simulate_s 0.0125\nfmpy.simulate_rows 1\n").unwrap();
+        let err = fmpy_step_us(&Figures::read(&file).unwrap())
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("recorded 1 rows, no step"), "{err}");
     }
 
     #[test]
