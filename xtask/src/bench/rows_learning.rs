@@ -6,7 +6,7 @@ use super::experiment::fmu_default_step;
 use super::stats::{listed, median, pair_ratios, row, verdict, Figures};
 use super::{captured, Options};
 use crate::util::{self, Workspace};
-use anyhow::{bail, Result};
+use anyhow::{bail, Context, Result};
 use std::fmt::Write as _;
 use std::path::Path;
 use std::process::Command;
@@ -107,6 +107,10 @@ pub(super) fn law_update_row(
         LAW_PAIRS
     };
     let figures = out.join("norm_optimal.txt");
+    if figures.exists() {
+        std::fs::remove_file(&figures)
+            .with_context(|| format!("cannot remove {}", figures.display()))?;
+    }
     let mut cmd = Command::new(ws.release_dir().join("examples").join("norm_optimal_cost"));
     cmd.args(["--duration", TRIAL_SECONDS, "--step", &step.to_string()])
         .args(["--pairs", &pairs.to_string(), "--out"])
@@ -150,7 +154,7 @@ pub(super) fn law_update_row(
     let size = f.get("norm_optimal.size")?;
     let _ = writeln!(
         t,
-        "  {size} × {size} G (1 s at h = {step} s, 2 joints), medians of {pairs} pairs (1 worker, \
+        "  {size} × {size} G ({TRIAL_SECONDS} s at h = {step} s, 2 joints), medians of {pairs} pairs (1 worker, \
          then 2), ratio = median of the pair ratios ({}); 1 / 2 workers: {}; both give the same \
          update bit for bit, which solves (GᵀG + r̂I) δ = Gᵀe (r̂ = {:.2e}) and leaves {:.1e} \
          of e in the linear model",
