@@ -1,13 +1,13 @@
 //! `sweep.png`: the reduction ratio error_l1(final)/error_l1(1) of every set against each
 //! varied parameter (one panel per parameter, log scale), converged sets in green, the
 //! others in red, the convergence threshold as a dashed line. Drawn with the result
-//! writers' plotting helpers (font, atomic rendering) of [`results::plots`].
+//! writers' plotting helpers (font, atomic rendering) of [`result_files::plots`].
 
 use crate::design::Axis;
 use crate::manifest::SweepSpec;
 use crate::outcome::SweepRow;
 use plotters::prelude::*;
-use results::plots::{bounds, font_available, render, FAMILY};
+use result_files::plots::{bounds, font_available, render, FAMILY};
 use std::path::Path;
 
 /// Colour of converged sets.

@@ -16,7 +16,7 @@ use crate::manifest::{Manifest, SWEEP_JSON};
 use crate::outcome::SweepRow;
 use crate::spec::SweepError;
 use atomic_write::write_atomically;
-use results::number::push_exact;
+use result_files::number::push_exact;
 use std::path::Path;
 
 /// File name of the table in a results directory.

@@ -5,9 +5,9 @@
 
 use anyhow::Context;
 use clap::Args;
-use results::plots::plot_error_vs_trial_compared;
-use results::summary::read_summary;
-use results::SummaryRow;
+use result_files::plots::plot_error_vs_trial_compared;
+use result_files::summary::read_summary;
+use result_files::SummaryRow;
 use std::path::PathBuf;
 
 /// Arguments of `cosim compare`.

@@ -7,7 +7,7 @@
 //! `summary.csv`. The memory is always saved to `DIR/memory.json` (also when it was loaded
 //! from elsewhere). Every completed trial is saved at once to the page cache, and synced to
 //! the disk after the first trial, then at most every `--sync-interval` seconds, and at the
-//! end (see `results::results`). The first signal stops the run after the trial in
+//! end (see `result_files::results`). The first signal stops the run after the trial in
 //! progress has been saved, and syncs; a second one exits at once (files are replaced
 //! atomically or appended with one write, so nothing is left half-written, and what the last
 //! sync did not cover is in the page cache).
@@ -24,7 +24,7 @@ use cosim::master::{
 use cosim::sweep::Target;
 use fmi_import::Fmu;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use results::{is_sampled_trial, ResultsDir, SummaryRow};
+use result_files::{is_sampled_trial, ResultsDir, SummaryRow};
 use std::collections::BTreeMap;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -329,7 +329,7 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
         }
         bar.set_position(outcome.trial);
         bar.set_message(format!("error_l1 {:.3e}", outcome.metrics.error_l1));
-        Ok::<(), results::ResultsError>(())
+        Ok::<(), result_files::ResultsError>(())
     });
     // The trials completed so far are synced however the run ended.
     let finished = results.finish();

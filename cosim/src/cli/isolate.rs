@@ -19,7 +19,7 @@ use serde::{Deserialize, Serialize};
 use super::simulate::{prepare, EndingSlave, Prepared, SimulateArgs};
 use cosim::master::input::InputKind;
 use cosim::master::{InputTable, SimulationSpec, Slave, SlaveError};
-use results::ColumnKind;
+use result_files::ColumnKind;
 
 /// The name of the hidden worker subcommand.
 pub const WORKER_COMMAND: &str = "__fmu-worker";

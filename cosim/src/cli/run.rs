@@ -8,7 +8,7 @@ use anyhow::Context;
 use clap::Args;
 use cosim::master::InputTable;
 use cosim::system::{self, Algorithm, RunOptions};
-use results::{write_result_csv, ColumnKind, RealFormat};
+use result_files::{write_result_csv, ColumnKind, RealFormat};
 use std::path::PathBuf;
 
 /// Arguments of `cosim run`.

@@ -13,7 +13,7 @@ use cosim::master::{
 };
 use fmi_import::{Fmu, OpenOptions};
 use model_description::{Variability, VariableKind};
-use results::{partial_path, write_result_csv, ColumnKind, PartialCsv, RealFormat};
+use result_files::{partial_path, write_result_csv, ColumnKind, PartialCsv, RealFormat};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 

@@ -16,7 +16,7 @@
 //!
 //! The error measures ([`controller::TrialMetrics`]) are computed from the record, then the
 //! learning law updates the memory ([`IlcController::learn`]) and the caller's `after`
-//! hook persists the trial (`cosim ilc`: [`results::ResultsDir::record_trial`]). A
+//! hook persists the trial (`cosim ilc`: [`result_files::ResultsDir::record_trial`]). A
 //! stop request (e.g. SIGINT) is honoured after that hook, so a trial is either complete and
 //! saved or not counted at all.
 //!
@@ -27,7 +27,7 @@ use super::noise::MeasurementNoise;
 use super::sensitivity::SensitivityModel;
 use super::slave::Slave;
 use controller::{Controller, IlcController, TrialMemory, TrialMetrics, TrialRecord};
-use results::trial_csv::Measured;
+use result_files::trial_csv::Measured;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 

@@ -13,7 +13,7 @@
 
 use fmi_import::{Fmu, ImportError, ValueType};
 use model_description::{Causality, ModelDescription, ScalarVariable};
-use results::ColumnKind;
+use result_files::ColumnKind;
 use std::collections::HashSet;
 
 /// How many states or variables FMPy records at most when an FMU has no outputs.

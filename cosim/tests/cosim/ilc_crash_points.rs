@@ -1,5 +1,5 @@
 //! The crash points of `cosim ilc`'s results (issue 20; the design is in
-//! `results/src/ilc_dir/mod.rs` and `docs/reliability.md`, section 3):
+//! `result-files/src/ilc_dir/mod.rs` and `docs/reliability.md`, section 3):
 //!
 //! - SIGKILL at pseudo-random instants of runs that sync after every trial
 //!   (`--sync-interval 0`), so that kills also land inside the fsyncs and the durable write

@@ -7,7 +7,7 @@
 #![allow(dead_code)]
 
 use controller::TrialMemory;
-use results::ResultsDir;
+use result_files::ResultsDir;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
@@ -61,7 +61,7 @@ pub struct Left {
 }
 
 /// Checks the directory left by a kill, which keeps the page cache (see
-/// `results/src/ilc_dir/mod.rs`): `summary.csv` has whole rows 1..r (and at most the start
+/// `result-files/src/ilc_dir/mod.rs`): `summary.csv` has whole rows 1..r (and at most the start
 /// of row m + 1 after them), the memory a resume takes has m = r or r − 1 trials (it is
 /// written after the row) and is taken without doubt (`memory.slots` moves `memory.json` on),
 /// `memory.json` has at most m trials, and every trial file is complete.
