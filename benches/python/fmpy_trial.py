@@ -22,7 +22,7 @@ gets, to compare with cosim.
    benchmark's ``simulate/fmu_file``); its last row is written too.
 4. ``scipy.<case>.*``: right-hand-side evaluations per simulated second that scipy's DOP853
    (``solve_ivp``) needs for 1e-8 absolute accuracy in q on the two runs of
-   ``tests/benches/solver_work.rs``, on the same equations written here from the textbook
+   ``benches/rust/solver_work.rs``, on the same equations written here from the textbook
    model of ``tests/python/arm.py``: rtol = 10^(-k/4), atol = rtol/100, k = 12..52, scanned
    from the tightest tolerance up; the result is the loosest rtol at which it and every tighter
    one stays within 1e-8 at the 10 checkpoints (``t_eval``, dense output, whose extra
@@ -199,7 +199,7 @@ def rhs_for(p, tau, friction):
     return rhs
 
 
-#: The runs of tests/benches/solver_work.rs: (parameters, torque, q'(0), friction (fc, fv)).
+#: The runs of benches/rust/solver_work.rs: (parameters, torque, q'(0), friction (fc, fv)).
 CASES = {
     "frictionless": (arm.PAPER_ARM, (0.0, 0.0), (0.0, 0.0), None),
     "coulomb_viscous": (dict(arm.PAPER_ARM, g=0.0), (10.0, -10.0), (2.0, -2.0), (2.0, 1.0)),

@@ -8,7 +8,9 @@
 //! compiled once:
 //! - `clippy` runs with `--release`: the build scripts (fmi-sys's bindgen run among them) and
 //!   proc macros it compiles are the ones the release build reuses;
-//! - `build` is `cargo test --workspace --release --no-run`, and both FMUs and the `cosim`
+//! - `build` is `cargo test --workspace --release --no-run` (without xtask, tested in debug
+//!   by `cargo test -p xtask` with the dependencies `cargo xtask` itself was built with, and
+//!   without the benchmarks' package, [`test_build::SCOPE`]), and both FMUs and the `cosim`
 //!   binary of the FMPy tests are taken from its artifacts ([`test_build`]). A separate
 //!   `cargo build -p plant-fmu` or `-p cosim` resolves the dependencies' features for that
 //!   package alone, without the test dependencies', and so compiled most of the dependency
@@ -89,20 +91,17 @@ const STAGES: [Stage; 7] = [
         Ok(())
     }),
     ("cargo test", |ws, env| {
-        let mut cmd = ws.cargo(["test", "--workspace", "--release"]);
+        let mut cmd = ws.cargo(["test"]);
+        cmd.args(test_build::SCOPE);
         env.apply(&mut cmd);
-        util::run(&mut cmd)
+        util::run(&mut cmd)?;
+        util::run(&mut ws.cargo(["test", "-p", "xtask"]))
     }),
     ("slurm", |ws, env| {
-        // `--workspace` resolves features as the build stage did, so nothing is rebuilt.
-        let mut cmd = ws.cargo([
-            "test",
-            "--workspace",
-            "--release",
-            "--test",
-            "cosim",
-            "sweep_slurm::",
-        ]);
+        // The build stage's scope resolves the same features, so nothing is rebuilt.
+        let mut cmd = ws.cargo(["test"]);
+        cmd.args(test_build::SCOPE)
+            .args(["--test", "cosim", "sweep_slurm::"]);
         env.apply(&mut cmd);
         with_local_cluster(ws, &mut cmd)
     }),

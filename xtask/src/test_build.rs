@@ -1,5 +1,5 @@
-//! The release test build (`cargo test --workspace --release --no-run`) and the artifacts it
-//! reports.
+//! The release test build (`cargo test --workspace --release --no-run`, [`SCOPE`]) and the
+//! artifacts it reports.
 //!
 //! `cargo xtask test` packages its FMUs from this build instead of a `cargo build -p
 //! plant-fmu` of its own: a build of one package resolves the dependencies' features for
@@ -84,16 +84,25 @@ impl Artifacts {
     }
 }
 
-/// Runs `cargo test --workspace --release --no-run` (diagnostics rendered to stderr as
-/// usual) and returns the artifacts it names.
+/// What the release test build and the test stages that run it cover: the workspace without
+/// `xtask` (tested in its own debug build, which `cargo xtask` has already compiled) and
+/// without `ilcosim-benches` (criterion and its dependencies are for `cargo xtask bench`).
+/// Every stage uses the same scope, so cargo resolves the same features and reuses the build.
+pub const SCOPE: [&str; 6] = [
+    "--workspace",
+    "--release",
+    "--exclude",
+    "xtask",
+    "--exclude",
+    "ilcosim-benches",
+];
+
+/// Runs `cargo test SCOPE --no-run` (diagnostics rendered to stderr as usual) and returns
+/// the artifacts it names.
 pub fn build(ws: &Workspace) -> Result<Artifacts> {
-    let mut cmd = ws.cargo([
-        "test",
-        "--workspace",
-        "--release",
-        "--no-run",
-        "--message-format=json-render-diagnostics",
-    ]);
+    let mut cmd = ws.cargo(["test"]);
+    cmd.args(SCOPE)
+        .args(["--no-run", "--message-format=json-render-diagnostics"]);
     let line = util::describe(&cmd);
     eprintln!("+ {line}");
     let mut child = cmd

@@ -89,9 +89,7 @@ pub fn run(cli: Cli, laws: &Laws) -> anyhow::Result<Outcome> {
 /// `warn`), parses the command line, runs it and maps the result to the exit status (0, 1
 /// with the error on stderr, or 130 when stopped by a signal).
 pub fn main(laws: &Laws) -> ExitCode {
-    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn"))
-        .format_timestamp(None)
-        .init();
+    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
     if let Err(e) = signals::install() {
         eprintln!("error: {e:#}");
         return ExitCode::FAILURE;

@@ -3,12 +3,12 @@
 //!
 //! Runs, in order (figures go to `<target>/bench/`):
 //!
-//! 1. `cargo bench -p ilcosim-tests --bench fmi_overhead` (criterion): one ILC trial through
+//! 1. `cargo bench -p ilcosim-benches --bench fmi_overhead` (criterion): one ILC trial through
 //!    TwoLinkArm.fmu and with the plant linked in-process, and one trivial communication step
 //!    through FMI and in-process, and the default simulation with the FMU unpacked once and
 //!    from the `.fmu` file (`fmi_overhead.txt`); then the two trials again, timed
 //!    alternately in pairs, which gives ratio 1;
-//! 2. `cargo bench -p ilcosim-tests --bench solver_work`: RHS evaluations per simulated second for
+//! 2. `cargo bench -p ilcosim-benches --bench solver_work`: RHS evaluations per simulated second for
 //!    1e-8 accuracy in q (`solver_work.txt`);
 //! 3. `benches/python/fmpy_trial.py` with the venv's Python: the same ILC trial and step through
 //!    FMPy, `fmpy.simulate_fmu` on the default experiment (unpacked, and from the file), and
@@ -19,7 +19,7 @@
 //!    give the same `sweep.csv`; ratio 5 is the median of the pair ratios
 //!    ([`rows_standard`]: rows 1 to 7);
 //! 5. `cosim ilc --friction stribeck --trials 1000` (release build, wall time of the process)
-//!    and the same trials in process (`cargo bench -p ilcosim-tests --bench ilc_batch`, which
+//!    and the same trials in process (`cargo bench -p ilcosim-benches --bench ilc_batch`, which
 //!    times the trials alone), in alternating pairs, checked to end with the same error_l1
 //!    bit for bit: ratio 8; and `cosim ilc --q-filter 50` with 1000 and 2000 trials in
 //!    alternating pairs: ratio 9, the growth (the Q-filter keeps the law from diverging).

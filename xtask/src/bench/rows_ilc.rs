@@ -59,7 +59,7 @@ fn cosim_ilc(cosim: &Path, fmu: &Path, out: &Path, trials: u64, extra: &[&str]) 
 }
 
 /// Runs the trials of `cosim ilc --friction stribeck --trials TRIALS` in process
-/// (`tests/benches/ilc_batch.rs`); returns their time in seconds and the last trial's
+/// (`benches/rust/ilc_batch.rs`); returns their time in seconds and the last trial's
 /// error_l1.
 fn in_process_trials(ws: &Workspace, fmu: &Path, out: &Path, trials: u64) -> Result<(f64, f64)> {
     let figures = out.join("ilc_batch.txt");
@@ -68,7 +68,14 @@ fn in_process_trials(ws: &Workspace, fmu: &Path, out: &Path, trials: u64) -> Res
             .with_context(|| format!("cannot remove {}", figures.display()))?;
     }
     let count = trials.to_string();
-    let bench = ["bench", "-p", "ilcosim-tests", "--bench", "ilc_batch", "--"];
+    let bench = [
+        "bench",
+        "-p",
+        "ilcosim-benches",
+        "--bench",
+        "ilc_batch",
+        "--",
+    ];
     let mut cmd = ws.cargo(bench.into_iter().chain(["--trials", &count]));
     cmd.env("ILCOSIM_FMU", fmu).env("ILCOSIM_BENCH_OUT", out);
     util::run(&mut cmd)?;
@@ -120,7 +127,7 @@ pub(super) fn ilc_rows(
     let _ = writeln!(
         t,
         "  medians of {ILC_PAIRS} pairs (a cosim ilc process, then the same trials in \
-         process, tests/benches/ilc_batch.rs), ratio = median of the pair ratios ({}); \
+         process, benches/rust/ilc_batch.rs), ratio = median of the pair ratios ({}); \
          {:.3} / {:.3} ms per trial; the last trial's error_l1 agrees bit for bit",
         listed(&ratios),
         per_trial(wall),

@@ -100,7 +100,7 @@ pub(super) fn standard_rows(
         ]
     };
     let rust_bench = |name: &str, args: &[&str]| -> Result<()> {
-        let mut cmd = ws.cargo(["bench", "-p", "ilcosim-tests", "--bench", name, "--"]);
+        let mut cmd = ws.cargo(["bench", "-p", "ilcosim-benches", "--bench", name, "--"]);
         cmd.args(args)
             .env("ILCOSIM_FMU", fmu)
             .env("ILCOSIM_BENCH_OUT", out);

@@ -4,7 +4,7 @@
 //! plots. Through TwoLinkArm.fmu and the importer, with the law `pd` built as `cosim ilc`
 //! builds it (`Laws::builtin`), the paper's settings and trajectory, h = 1 ms.
 //!
-//! `cargo bench -p ilcosim-tests --bench ilc_batch -- --trials N [--q-filter HZ]` writes
+//! `cargo bench -p ilcosim-benches --bench ilc_batch -- --trials N [--q-filter HZ]` writes
 //! `<ILCOSIM_BENCH_OUT>/ilc_batch.txt`: `ilc_batch.seconds` (the trials alone: the FMU is
 //! opened and the experiment set up before the clock starts) and `ilc_batch.error_l1` (the
 //! last trial's), which `xtask bench` compares bit for bit with the last row of the
