@@ -1,7 +1,7 @@
 //! Co-simulation master algorithms and ILC experiments ([`master`]) on the FMI 2.0 importer
 //! `fmi-import`, result writers ([`output`]), parameter sweeps ([`sweep`]), SSP systems read by
-//! the `ssp` crate ([`system`]) and the export of a learned controller as an FMU
-//! ([`export`]). The `cosim` binary is the CLI ([`cli`]); a user's own binary can run the
+//! the `ssp` crate ([`system`]), the export of a learned controller as an FMU
+//! ([`export`]) and slaves hosted in a child process ([`isolate`]). The `cosim` binary is the CLI ([`cli`]); a user's own binary can run the
 //! same CLI with further learning laws ([`master::laws`]).
 
 // The CLI modules name this crate `cosim::`, as they did when they lived in the binary.
@@ -9,6 +9,7 @@ extern crate self as cosim;
 
 pub mod cli;
 pub mod export;
+pub mod isolate;
 pub mod master;
 pub mod output;
 pub mod sweep;

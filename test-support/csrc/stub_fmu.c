@@ -18,13 +18,22 @@
  * (of s and x) as x, -DSTUB_GETREAL_NO_WRITE makes it return fmi2OK without writing,
  * -DSTUB_TERMINATE_ERROR makes fmi2Terminate fail, -DSTUB_EXIT_IN_DOSTEP=T calls exit(0) in
  * the first fmi2DoStep that ends after t = T, -DSTUB_CRASH_IN_DOSTEP=T writes through a NULL
- * pointer there instead (SIGSEGV), -DSTUB_FREE_ABORT aborts in fmi2FreeInstance.
+ * pointer there instead (SIGSEGV), -DSTUB_HANG_IN_DOSTEP=T never returns from it (it waits
+ * for a signal), -DSTUB_FREE_ABORT aborts in fmi2FreeInstance. -DSTUB_FROM_RUN=N makes the
+ * three DoStep switches act only from the N-th run on (a run starts with each fmi2DoStep from
+ * the start time of fmi2SetupExperiment, e.g. each trial of an ILC experiment; default 1).
+ *
+ * A two-joint "arm" (Real value references 10-19, the TwoLinkArm contract that `cosim ilc`
+ * drives): inputs tau1, tau2 (10, 11), outputs q1, q2 (12, 13) and dq1, dq2 (14, 15),
+ * parameters q1_0, q2_0, dq1_0, dq2_0 (16-19) setting the initial state; q'' = tau, explicit
+ * Euler per communication step. The enumeration `mode` doubles as its `friction_model`.
  */
 #include <limits.h>
 #include <stdlib.h>
 #include <stddef.h>
 #include <stdio.h>
 #include <string.h>
+#include <unistd.h>
 
 typedef void *fmi2Component;
 typedef void *fmi2ComponentEnvironment;
@@ -69,6 +78,7 @@ typedef struct {
     int mode, log_width, flag;
     char label[64];
     int pending_polls;
+    double tau[2], q[2], dq[2], q0[2], dq0[2];
 } StubData;
 
 typedef struct {
@@ -76,6 +86,8 @@ typedef struct {
     char name[64];
     int logging_on;
     int live_states;
+    double start;
+    int runs; /* fmi2DoStep calls from `start`: not part of the FMU state, never reset */
     StubData data;
 } Stub;
 
@@ -140,6 +152,8 @@ EXPORT fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String 
     s->cb = cb;
     snprintf(s->name, sizeof s->name, "%s", name);
     s->logging_on = logging_on;
+    s->start = 0;
+    s->runs = 0;
     initial_data(&s->data);
     LOG(s, fmi2OK, "logEvents", "instantiated '%s' (resources %s), %d of %d", name, resources, 1,
         1);
@@ -160,6 +174,7 @@ EXPORT fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean tol_defined, 
                                       fmi2Real start, fmi2Boolean stop_defined, fmi2Real stop) {
     (void)tol_defined, (void)tol, (void)stop_defined, (void)stop;
     ((Stub *)c)->data.time = start;
+    ((Stub *)c)->start = start;
     return fmi2OK;
 }
 #endif
@@ -209,6 +224,11 @@ EXPORT fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], si
         case 0: value[i] = STUB_X_OUTPUT; break;
         case 1: value[i] = s->data.u; break;
         case 2: value[i] = s->data.k; break;
+        case 10: case 11: value[i] = s->data.tau[vr[i] - 10]; break;
+        case 12: case 13: value[i] = s->data.q[vr[i] - 12]; break;
+        case 14: case 15: value[i] = s->data.dq[vr[i] - 14]; break;
+        case 16: case 17: value[i] = s->data.q0[vr[i] - 16]; break;
+        case 18: case 19: value[i] = s->data.dq0[vr[i] - 18]; break;
         default: return unknown_reference(s, "Real", vr[i]);
         }
     }
@@ -261,6 +281,9 @@ EXPORT fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], si
         case 0: s->data.x = value[i]; break;
         case 1: s->data.u = value[i]; break;
         case 2: s->data.k = value[i]; break;
+        case 10: case 11: s->data.tau[vr[i] - 10] = value[i]; break;
+        case 16: case 17: s->data.q0[vr[i] - 16] = s->data.q[vr[i] - 16] = value[i]; break;
+        case 18: case 19: s->data.dq0[vr[i] - 18] = s->data.dq[vr[i] - 18] = value[i]; break;
         default: return unknown_reference(s, "Real", vr[i]);
         }
     }
@@ -418,13 +441,28 @@ EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolea
     }
     if (s->data.log_width > 0)
         LOG(s, fmi2OK, "logEvents", "%0*d", s->data.log_width, 7);
+#ifndef STUB_FROM_RUN
+#define STUB_FROM_RUN 1
+#endif
+    if (t == s->start) s->runs++;
+    int misbehave = s->runs >= STUB_FROM_RUN;
+    (void)misbehave;
 #ifdef STUB_EXIT_IN_DOSTEP
-    if (t + h > STUB_EXIT_IN_DOSTEP) exit(0);
+    if (misbehave && t + h > STUB_EXIT_IN_DOSTEP) exit(0);
 #endif
 #ifdef STUB_CRASH_IN_DOSTEP
-    if (t + h > STUB_CRASH_IN_DOSTEP) *(volatile int *)(size_t)(s->data.mode * 0) = 1;
+    if (misbehave && t + h > STUB_CRASH_IN_DOSTEP)
+        *(volatile int *)(size_t)(s->data.mode * 0) = 1;
+#endif
+#ifdef STUB_HANG_IN_DOSTEP
+    if (misbehave && t + h > STUB_HANG_IN_DOSTEP)
+        for (;;) pause();
 #endif
     s->data.x += s->data.k * s->data.u * h;
+    for (int j = 0; j < 2; j++) {
+        s->data.q[j] += s->data.dq[j] * h;
+        s->data.dq[j] += s->data.tau[j] * h;
+    }
     s->data.time = t + h;
     if (s->data.mode == 2 || s->data.mode == 4) {
         s->data.pending_polls = s->data.mode == 2 ? 3 : INT_MAX;

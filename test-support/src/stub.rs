@@ -98,3 +98,56 @@ pub fn stub_fmu_with(dir: &Path, name: &str, description: &str, library: &[u8]) 
 pub fn stub_fmu(dir: &Path) -> PathBuf {
     stub_fmu_with(dir, "Stub.fmu", &stub_description(), stub_library())
 }
+
+/// The modelDescription.xml of the Stub's two-joint "arm" (see `csrc/stub_fmu.c`): the
+/// TwoLinkArm contract `cosim ilc` drives (inputs tau1, tau2; outputs q1, q2, dq1, dq2;
+/// parameters q1_0, q2_0, dq1_0, dq2_0 and the enumeration friction_model, whose only
+/// sound item is `normal`), with q'' = tau.
+pub fn stub_arm_description() -> String {
+    let real = |name: &str, vr: u32, kind: &str| {
+        let attributes = match kind {
+            "input" => r#"causality="input" variability="continuous""#,
+            "output" => r#"causality="output" variability="continuous" initial="exact""#,
+            _ => r#"causality="parameter" variability="fixed""#,
+        };
+        format!(
+            r#"    <ScalarVariable name="{name}" valueReference="{vr}" {attributes}><Real start="0"/></ScalarVariable>
+"#
+        )
+    };
+    let mut variables = String::new();
+    for (name, vr, kind) in [
+        ("tau1", 10, "input"),
+        ("tau2", 11, "input"),
+        ("q1", 12, "output"),
+        ("q2", 13, "output"),
+        ("dq1", 14, "output"),
+        ("dq2", 15, "output"),
+        ("q1_0", 16, "parameter"),
+        ("q2_0", 17, "parameter"),
+        ("dq1_0", 18, "parameter"),
+        ("dq2_0", 19, "parameter"),
+    ] {
+        variables.push_str(&real(name, vr, kind));
+    }
+    format!(
+        r#"<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="StubArm" guid="{STUB_GUID}">
+  {STUB_CO_SIMULATION}
+  <TypeDefinitions>
+    <SimpleType name="Mode">
+      <Enumeration>
+        <Item name="normal" value="1"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
+  <ModelVariables>
+{variables}    <ScalarVariable name="friction_model" valueReference="0" causality="parameter" variability="fixed"><Enumeration declaredType="Mode" start="1"/></ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs><Unknown index="3"/><Unknown index="4"/><Unknown index="5"/><Unknown index="6"/></Outputs>
+  </ModelStructure>
+</fmiModelDescription>
+"#
+    )
+}

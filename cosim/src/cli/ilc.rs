@@ -18,8 +18,9 @@ use clap::Args;
 use controller::{CsvTrajectory, IlcSettings, PaperTrajectory, Trajectory, TrialMemory};
 use cosim::export::ControllerExport;
 use cosim::master::{
-    arm_experiment_with_law, arm_sensitivity_model, set_law_param, ArmIlcConfig, Difference,
-    FiniteDifference, Friction, LawSpec, Laws, MeasurementNoise, Restart, TrialOutcome,
+    arm_controller, arm_sensitivity_model, arm_slave, run_records, set_law_param, ArmIlcConfig,
+    Difference, EndingSlave, FiniteDifference, Friction, IlcExperiment, LawSpec, Laws,
+    MeasurementNoise, Restart, TrialOutcome,
 };
 use cosim::output::{is_sampled_trial, ResultsDir, SummaryRow};
 use cosim::sweep::Target;
@@ -36,7 +37,7 @@ use std::time::{Duration, Instant};
 pub struct IlcArgs {
     /// The plant FMU (TwoLinkArm contract: inputs tau1, tau2; outputs q1, q2, dq1, dq2).
     #[arg(long, value_name = "FMU", default_value = "target/fmu/TwoLinkArm.fmu")]
-    fmu: PathBuf,
+    pub(super) fmu: PathBuf,
     /// Friction model of the plant.
     #[arg(long, value_name = "MODEL", default_value = "stribeck",
           value_parser = |s: &str| s.parse::<Friction>())]
@@ -99,7 +100,7 @@ pub struct IlcArgs {
     memory: Option<PathBuf>,
     /// Reference trajectory CSV (time,q1,q2); default: the paper's q_d = [−cos 2πt, cos 2πt].
     #[arg(long, value_name = "CSV")]
-    trajectory: Option<PathBuf>,
+    pub(super) trajectory: Option<PathBuf>,
     /// How each trial returns to the initial state: restore (fmi2SetFMUstate of the state
     /// saved after initialization, the faster) or reset (fmi2Reset and initialization).
     #[arg(long, value_name = "METHOD", default_value = "restore",
@@ -138,6 +139,23 @@ pub struct IlcArgs {
         default_value = "target/fmu/IlcController.fmu"
     )]
     controller_template: PathBuf,
+    #[command(flatten)]
+    pub(super) isolation: super::isolate::IsolateArgs,
+}
+
+impl IlcArgs {
+    /// The plant's part of the experiment's configuration (friction model, parameters,
+    /// step, restart), what an isolated plant's worker sets its instance up with; the
+    /// controller settings, which the plant does not use, are the paper's.
+    pub(super) fn plant_config(&self) -> ArmIlcConfig {
+        ArmIlcConfig {
+            friction: self.friction.clone(),
+            parameters: self.params.clone(),
+            settings: IlcSettings::paper(),
+            step: self.step,
+            restart: self.restart,
+        }
+    }
 }
 
 /// A progress bar on stderr when it is a terminal, hidden otherwise.
@@ -160,7 +178,7 @@ fn progress(trials: u64, done: u64) -> ProgressBar {
 }
 
 /// The trajectory from `--trajectory` or the paper's.
-fn trajectory(path: Option<&Path>) -> anyhow::Result<Arc<dyn Trajectory>> {
+pub(super) fn trajectory(path: Option<&Path>) -> anyhow::Result<Arc<dyn Trajectory>> {
     Ok(match path {
         Some(p) => Arc::new(CsvTrajectory::from_path(p)?),
         None => Arc::new(PaperTrajectory::new()),
@@ -231,14 +249,22 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
             )
         })
         .transpose()?;
-    let fmu =
-        Fmu::open(&args.fmu).with_context(|| format!("cannot open FMU {}", args.fmu.display()))?;
-    let model_fmu = match &args.model_fmu {
-        Some(path) => Some(
+    let needs_model = law.needs_sensitivity();
+    let open_plant =
+        || Fmu::open(&args.fmu).with_context(|| format!("cannot open FMU {}", args.fmu.display()));
+    // An isolated plant is opened by its worker only; the model is opened here.
+    let fmu = match args.isolation.isolate {
+        false => Some(open_plant()?),
+        true => None,
+    };
+    let model = match (&args.model_fmu, needs_model) {
+        (Some(path), _) => Some((
             Fmu::open(path)
                 .with_context(|| format!("cannot open the model FMU {}", path.display()))?,
-        ),
-        None => None,
+            true,
+        )),
+        (None, true) => Some((fmu.clone().map_or_else(open_plant, Ok)?, false)),
+        (None, false) => None,
     };
     let method = FiniteDifference {
         delta: args.fd_delta,
@@ -247,9 +273,8 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
             .workers
             .map_or(FiniteDifference::default().workers, |w| w as usize),
     };
-    if law.needs_sensitivity() {
-        let model = model_fmu.as_ref();
-        record_model(&mut settings, model, &fmu, &args.model_params, method)?;
+    if let Some((model, own)) = &model {
+        record_model(&mut settings, model, *own, &args.model_params, method)?;
     }
     let config = ArmIlcConfig {
         friction: args.friction.clone(),
@@ -259,20 +284,12 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
         restart: args.restart,
     };
     let resumed = memory.as_ref().map(TrialMemory::trials);
-    let needs_model = law.needs_sensitivity();
-    let experiment =
-        arm_experiment_with_law(&fmu, "plant", trajectory.clone(), &config, law, memory);
+    let experiment = plant_experiment(args, fmu.as_ref(), trajectory.clone(), &config, law, memory);
     let mut experiment = experiment
         .with_context(|| format!("cannot set up the ILC experiment on {}", args.fmu.display()))?;
-    if needs_model {
-        let model = arm_sensitivity_model(
-            model_fmu.as_ref().unwrap_or(&fmu),
-            trajectory,
-            &config,
-            &args.model_params,
-            method,
-        )
-        .context("cannot set up the model for the sensitivity")?;
+    if let Some((model, _)) = &model {
+        let model = arm_sensitivity_model(model, trajectory, &config, &args.model_params, method)
+            .context("cannot set up the model for the sensitivity")?;
         experiment = experiment.with_model(model);
     }
     if let Some(noise) = noise {
@@ -371,6 +388,16 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
             export.target().display()
         );
     }
+    experiment
+        .slave_mut()
+        .end()
+        .map_err(|e| anyhow::anyhow!(e))
+        .with_context(|| {
+            format!(
+                "the trials completed and their results are in {}, but ending the plant failed",
+                results.dir().display()
+            )
+        })?;
     eprintln!("{}", timing(summary.completed, elapsed));
     if summary.stopped {
         eprintln!(
@@ -381,6 +408,31 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
         return Ok(super::Outcome::Interrupted);
     }
     Ok(super::Outcome::Done)
+}
+
+/// The experiment on the plant `fmu` in this process, or with `--isolate` (`fmu` is then
+/// `None`) on the plant instance of a worker process; the controller's memory records the
+/// plant's run settings either way.
+fn plant_experiment(
+    args: &IlcArgs,
+    fmu: Option<&Fmu>,
+    trajectory: Arc<dyn Trajectory>,
+    config: &ArmIlcConfig,
+    law: Box<dyn controller::LearningLaw>,
+    memory: Option<TrialMemory>,
+) -> anyhow::Result<IlcExperiment<Box<dyn EndingSlave>>> {
+    let (slave, records): (Box<dyn EndingSlave>, _) = match fmu {
+        Some(fmu) => (
+            Box::new(arm_slave(fmu, "plant", &*trajectory, config)?),
+            run_records(fmu, config)?,
+        ),
+        None => {
+            let (slave, records) = super::isolate::spawn_ilc_plant(args)?;
+            (Box::new(slave), records)
+        }
+    };
+    let controller = arm_controller(trajectory, config, records, law, memory)?;
+    Ok(IlcExperiment::new(slave, controller)?)
 }
 
 /// `SIGMA` or `SIGMA,SIGMA_DQ`, each finite and ≥ 0.
@@ -431,23 +483,21 @@ impl GrowthWarning {
 /// difference, so that a resume with another model is refused by name.
 fn record_model(
     settings: &mut IlcSettings,
-    model_fmu: Option<&Fmu>,
-    plant: &Fmu,
+    model: &Fmu,
+    own_model: bool,
     model_params: &[String],
     method: FiniteDifference,
 ) -> anyhow::Result<()> {
     let extra = &mut settings.extra;
-    let source = match model_fmu {
-        Some(m) => {
-            let md = m.model_description();
-            format!("{} {}", md.model_name, md.guid)
-        }
-        None => "plant".into(),
+    let source = if own_model {
+        let md = model.model_description();
+        format!("{} {}", md.model_name, md.guid)
+    } else {
+        "plant".into()
     };
     extra.insert("model.source".into(), source);
     for text in model_params {
-        let a = model_fmu
-            .unwrap_or(plant)
+        let a = model
             .parse_assignment(text)
             .with_context(|| format!("--model-param {text}"))?;
         extra.insert(format!("model.param.{}", a.name), a.value.to_string());

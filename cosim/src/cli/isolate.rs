@@ -1,32 +1,93 @@
-//! `cosim simulate --isolate`: the FMU instance lives in a child process, this program run
-//! as `cosim __fmu-worker` with the same arguments, and the master talks to it over its
-//! stdin and stdout. A crash, abort or exit of the FMU ends only the child: the master
-//! reports the FMU, the FMI function and the signal or exit status, and keeps the rows it
-//! has (in `--out`'s `.partial` file).
-//!
-//! The protocol: the worker first writes one line of JSON ([`Hello`]: columns, input kinds,
-//! experiment); then each request is a byte (`S` set inputs + n f64, `D` do step + t, h,
-//! `G` get outputs, `T` terminate) and each answer `K` (+ the outputs for `G`) or `E`
-//! + a u32 length + the error message, all little-endian.
+//! `--isolate` and `--call-timeout` of `cosim simulate` and `cosim ilc`: the FMU instance
+//! lives in a child process, this program run as `cosim __fmu-worker COMMAND ARGS` (the
+//! command's own arguments, parsed again), served by [`cosim::isolate::WorkerChannel`] and
+//! driven by [`cosim::isolate::IsolatedSlave`]. What each command's worker builds and tells
+//! the master is here; the protocol and the process handling are in [`cosim::isolate`].
 
-use std::io::{BufRead, BufReader, Read, Write};
-use std::os::unix::process::ExitStatusExt;
-use std::process::{Child, ChildStdin, ChildStdout, Command, Stdio};
-
+use super::ilc::IlcArgs;
+use super::simulate::{prepare, Prepared, SimulateArgs};
+use super::values::positive;
 use anyhow::Context;
-use serde::{Deserialize, Serialize};
-
-use super::simulate::{prepare, EndingSlave, Prepared, SimulateArgs};
+use clap::{Args, Subcommand};
+use controller::Trajectory;
+use cosim::isolate::{IsolatedSlave, Isolation, WorkerChannel};
 use cosim::master::input::InputKind;
-use cosim::master::{InputTable, SimulationSpec, Slave, SlaveError};
+use cosim::master::{arm_slave, run_records, EndingSlave, InputTable, SimulationSpec};
 use cosim::output::ColumnKind;
+use serde::{Deserialize, Serialize};
+use std::ffi::OsString;
+use std::time::Duration;
 
 /// The name of the hidden worker subcommand.
 pub const WORKER_COMMAND: &str = "__fmu-worker";
 
-/// What the worker tells the master once the instance is initialized.
+/// `--isolate` and `--call-timeout`.
+#[derive(Debug, Clone, Args)]
+pub struct IsolateArgs {
+    /// Run the FMU instance in a child process (this program, talking over pipes): a crash,
+    /// abort or exit of the FMU becomes an error naming the FMU, the function and the
+    /// signal or exit status, and what was computed so far is kept (simulate: in `--out`'s
+    /// `.partial` file; ilc: the completed trials in summary.csv and the memory). For
+    /// `cosim ilc` this is the plant instance the trials run through; the model instances
+    /// of norm-optimal ILC's sensitivity (FMU state save and restore) stay in this process.
+    #[arg(long)]
+    pub(super) isolate: bool,
+    /// With --isolate: an FMI call (the set-up of the instance counting as one) that takes
+    /// longer than S seconds kills the child process and fails the run, naming the FMU and
+    /// the function.
+    #[arg(long = "call-timeout", value_name = "S", requires = "isolate", value_parser = positive)]
+    call_timeout: Option<f64>,
+}
+
+impl IsolateArgs {
+    /// How to isolate: this program as the worker, with the timeout.
+    fn isolation(&self) -> anyhow::Result<Isolation> {
+        Ok(Isolation {
+            program: std::env::current_exe()
+                .context("cannot find the cosim program to isolate the FMU")?,
+            call_timeout: self.call_timeout.map(Duration::from_secs_f64),
+        })
+    }
+}
+
+/// The commands a worker hosts the FMU instance of.
+#[derive(Debug, Subcommand)]
+pub enum WorkerCommand {
+    /// The instance of `cosim simulate ARGS`.
+    Simulate(SimulateArgs),
+    /// The plant instance of `cosim ilc ARGS`.
+    Ilc(Box<IlcArgs>),
+}
+
+/// `cosim __fmu-worker COMMAND ARGS`: sets the instance up as COMMAND does in process, greets
+/// the master and serves it until it closes the pipe. A failed set-up is reported to the
+/// master, which reports it as its own error.
+pub fn worker(command: &WorkerCommand) -> anyhow::Result<()> {
+    let channel = WorkerChannel::take_stdio().context("the FMU worker's pipes")?;
+    let served = match command {
+        WorkerCommand::Simulate(args) => match simulate_worker(args) {
+            Ok((mut slave, greeting)) => channel.serve(&mut *slave, greeting),
+            Err(e) => channel.refuse(&super::report(&e)),
+        },
+        WorkerCommand::Ilc(args) => match ilc_worker(args) {
+            Ok((mut slave, records)) => channel.serve(&mut slave, records),
+            Err(e) => channel.refuse(&super::report(&e)),
+        },
+    };
+    Ok(served?)
+}
+
+/// The arguments of the worker of this process's command: `__fmu-worker` and this
+/// process's own arguments (the command first).
+fn worker_args() -> Vec<OsString> {
+    std::iter::once(OsString::from(WORKER_COMMAND))
+        .chain(std::env::args_os().skip(1))
+        .collect()
+}
+
+/// What the worker of `cosim simulate` tells the master.
 #[derive(Debug, Serialize, Deserialize)]
-struct Hello {
+struct SimulateGreeting {
     names: Vec<String>,
     /// Column kinds: `r`eal, `i`nteger, `b`oolean.
     kinds: String,
@@ -36,57 +97,21 @@ struct Hello {
     stop: f64,
     step: f64,
     variable_step: bool,
-    n_inputs: usize,
 }
 
-/// Starts the worker for `args` (the master already read `input`) and returns it as a slave.
-pub(super) fn spawn(
+/// Starts the worker of `cosim simulate` (the master already read `input`) and returns it
+/// as the slave to simulate.
+pub(super) fn spawn_simulate(
     args: &SimulateArgs,
     input: Option<InputTable>,
 ) -> anyhow::Result<Prepared<dyn EndingSlave>> {
-    let exe =
-        std::env::current_exe().context("cannot find the cosim program to isolate the FMU")?;
-    let mut worker_args: Vec<std::ffi::OsString> = std::env::args_os().skip(1).collect();
-    let at = worker_args
-        .iter()
-        .position(|a| a == "simulate")
-        .context("--isolate: no `simulate` on the command line")?;
-    worker_args[at] = WORKER_COMMAND.into();
-    let mut child = Command::new(exe)
-        .args(&worker_args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::inherit())
-        .spawn()
-        .context("cannot start the isolated FMU process")?;
-    let stdin = child.stdin.take().expect("piped");
-    let mut stdout = BufReader::new(child.stdout.take().expect("piped"));
-    let fmu = args.fmu.display().to_string();
-    let mut line = String::new();
-    let hello: Hello = match stdout.read_line(&mut line) {
-        Ok(n) if n > 0 => serde_json::from_str(&line).context("the FMU worker's greeting")?,
-        _ => {
-            let status = child.wait()?;
-            anyhow::bail!(
-                "the isolated process of FMU {fmu} ended before the instance was ready ({})",
-                describe(status)
-            );
-        }
-    };
+    let (slave, hello): (IsolatedSlave, SimulateGreeting) =
+        IsolatedSlave::spawn(&args.isolation.isolation()?, &worker_args(), &args.fmu)?;
     let kinds = hello.kinds.chars().map(column_kind).collect();
     let input_kinds: Vec<InputKind> = hello.input_kinds.chars().map(input_kind).collect();
     let input = input.map(|t| t.with_kinds(&input_kinds)).transpose()?;
-    let n_outputs = hello.names.len() - 1;
     Ok(Prepared {
-        slave: Box::new(IsolatedSlave {
-            child,
-            stdin: Some(stdin),
-            stdout,
-            fmu,
-            n_inputs: hello.n_inputs,
-            n_outputs,
-            buffer: Vec::new(),
-        }),
+        slave: Box::new(slave),
         input,
         spec: SimulationSpec {
             start: hello.start,
@@ -99,17 +124,17 @@ pub(super) fn spawn(
     })
 }
 
-/// `cosim __fmu-worker ARGS`: prepares the instance as `simulate ARGS` does, greets the
-/// master and serves its requests until stdin closes.
-pub(super) fn worker(args: &SimulateArgs) -> anyhow::Result<()> {
+/// The worker's slave of `cosim simulate`: prepared as in process.
+fn simulate_worker(
+    args: &SimulateArgs,
+) -> anyhow::Result<(Box<dyn EndingSlave>, SimulateGreeting)> {
     let input = args
         .input
         .as_deref()
         .map(InputTable::from_csv)
         .transpose()?;
     let prepared = prepare(args, input)?;
-    let mut slave = prepared.slave;
-    let hello = Hello {
+    let greeting = SimulateGreeting {
         names: prepared.names,
         kinds: prepared.kinds.iter().map(|k| kind_char(*k)).collect(),
         input_kinds: prepared
@@ -121,197 +146,29 @@ pub(super) fn worker(args: &SimulateArgs) -> anyhow::Result<()> {
         stop: prepared.spec.stop,
         step: prepared.spec.step,
         variable_step: prepared.spec.variable_step,
-        n_inputs: slave.n_inputs(),
     };
-    let stdout = std::io::stdout();
-    let mut out = std::io::BufWriter::new(stdout.lock());
-    serde_json::to_writer(&mut out, &hello)?;
-    out.write_all(b"\n")?;
-    out.flush()?;
-    let mut stdin = std::io::stdin().lock();
-    let (n_in, n_out) = (slave.n_inputs(), slave.n_outputs());
-    let mut values = vec![0.0; n_in.max(n_out)];
-    let mut op = [0u8; 1];
-    while stdin.read(&mut op)? == 1 {
-        let result: Result<(), String> = match op[0] {
-            b'S' => {
-                read_f64s(&mut stdin, &mut values[..n_in])?;
-                slave.set_inputs(&values[..n_in]).map_err(|e| e.to_string())
-            }
-            b'D' => {
-                let mut th = [0.0; 2];
-                read_f64s(&mut stdin, &mut th)?;
-                slave.do_step(th[0], th[1]).map_err(|e| e.to_string())
-            }
-            b'G' => {
-                values[..n_out].fill(f64::NAN);
-                slave
-                    .get_outputs(&mut values[..n_out])
-                    .map_err(|e| e.to_string())
-            }
-            b'T' => slave.end().map_err(|e| format!("{e:#}")),
-            other => Err(format!("unknown request {other}")),
-        };
-        match result {
-            Ok(()) => {
-                out.write_all(b"K")?;
-                if op[0] == b'G' {
-                    for v in &values[..n_out] {
-                        out.write_all(&v.to_le_bytes())?;
-                    }
-                }
-            }
-            Err(message) => {
-                out.write_all(b"E")?;
-                out.write_all(&(message.len() as u32).to_le_bytes())?;
-                out.write_all(message.as_bytes())?;
-            }
-        }
-        out.flush()?;
-    }
-    Ok(())
+    Ok((prepared.slave, greeting))
 }
 
-/// The master's side of an isolated FMU instance.
-struct IsolatedSlave {
-    child: Child,
-    /// `None` once closed (which ends the worker).
-    stdin: Option<ChildStdin>,
-    stdout: BufReader<ChildStdout>,
-    fmu: String,
-    n_inputs: usize,
-    n_outputs: usize,
-    buffer: Vec<u8>,
+/// Starts the worker of `cosim ilc`'s plant; returns it with the plant's run settings
+/// ([`run_records`]) for the memory.
+pub(super) fn spawn_ilc_plant(
+    args: &IlcArgs,
+) -> anyhow::Result<(IsolatedSlave, Vec<(String, String)>)> {
+    let isolation = args.isolation.isolation()?;
+    Ok(IsolatedSlave::spawn(&isolation, &worker_args(), &args.fmu)?)
 }
 
-impl IsolatedSlave {
-    /// Sends one request and reads its answer (the outputs into `outputs`); a worker that
-    /// died is an error naming the FMU, the function and how it ended.
-    fn request(
-        &mut self,
-        function: &str,
-        request: &[u8],
-        outputs: Option<&mut [f64]>,
-    ) -> Result<(), SlaveError> {
-        let exchange =
-            |this: &mut Self, outputs: Option<&mut [f64]>| -> std::io::Result<Result<(), String>> {
-                let stdin = this.stdin.as_mut().ok_or(std::io::ErrorKind::BrokenPipe)?;
-                stdin.write_all(request)?;
-                stdin.flush()?;
-                let mut answer = [0u8; 1];
-                this.stdout.read_exact(&mut answer)?;
-                if answer[0] == b'E' {
-                    let mut len = [0u8; 4];
-                    this.stdout.read_exact(&mut len)?;
-                    let mut message = vec![0u8; u32::from_le_bytes(len) as usize];
-                    this.stdout.read_exact(&mut message)?;
-                    return Ok(Err(String::from_utf8_lossy(&message).into_owned()));
-                }
-                if let Some(outputs) = outputs {
-                    read_f64s(&mut this.stdout, outputs)?;
-                }
-                Ok(Ok(()))
-            };
-        match exchange(self, outputs) {
-            Ok(result) => result.map_err(SlaveError::from),
-            Err(_) => {
-                let status = self.child.wait().map_err(SlaveError::from)?;
-                Err(format!(
-                    "the isolated process of FMU {} died in {function} ({})",
-                    self.fmu,
-                    describe(status)
-                )
-                .into())
-            }
-        }
-    }
-}
-
-impl Slave for IsolatedSlave {
-    fn n_inputs(&self) -> usize {
-        self.n_inputs
-    }
-
-    fn n_outputs(&self) -> usize {
-        self.n_outputs
-    }
-
-    fn set_inputs(&mut self, u: &[f64]) -> Result<(), SlaveError> {
-        let mut request = std::mem::take(&mut self.buffer);
-        request.clear();
-        request.push(b'S');
-        for v in u {
-            request.extend_from_slice(&v.to_le_bytes());
-        }
-        let result = self.request("fmi2SetReal (inputs)", &request, None);
-        self.buffer = request;
-        result
-    }
-
-    fn do_step(&mut self, t: f64, h: f64) -> Result<(), SlaveError> {
-        let mut request = [0u8; 17];
-        request[0] = b'D';
-        request[1..9].copy_from_slice(&t.to_le_bytes());
-        request[9..].copy_from_slice(&h.to_le_bytes());
-        self.request(&format!("fmi2DoStep (t = {t})"), &request, None)
-    }
-
-    fn get_outputs(&mut self, y: &mut [f64]) -> Result<(), SlaveError> {
-        self.request("fmi2GetReal (outputs)", b"G", Some(y))
-    }
-
-    fn restart(&mut self) -> Result<(), SlaveError> {
-        Err("an isolated FMU cannot be restarted".into())
-    }
-}
-
-impl EndingSlave for IsolatedSlave {
-    fn end(&mut self) -> anyhow::Result<()> {
-        self.request("fmi2Terminate", b"T", None)
-            .map_err(|e| anyhow::anyhow!("{e}"))?;
-        // Closing stdin ends the worker, which frees the instance (fmi2FreeInstance).
-        drop(self.stdin.take());
-        let status = self.child.wait()?;
-        if !status.success() {
-            anyhow::bail!(
-                "the isolated process of FMU {} failed after fmi2Terminate, in fmi2FreeInstance ({})",
-                self.fmu,
-                describe(status)
-            );
-        }
-        Ok(())
-    }
-}
-
-/// How a process ended: `killed by signal 11 (SIGSEGV)` or `exit status 70`.
-fn describe(status: std::process::ExitStatus) -> String {
-    match (status.signal(), status.code()) {
-        (Some(signal), _) => {
-            let name = match signal {
-                4 => "SIGILL",
-                6 => "SIGABRT",
-                7 => "SIGBUS",
-                8 => "SIGFPE",
-                9 => "SIGKILL",
-                11 => "SIGSEGV",
-                15 => "SIGTERM",
-                _ => "another signal",
-            };
-            format!("killed by signal {signal} ({name})")
-        }
-        (None, Some(code)) => format!("exit status {code}"),
-        (None, None) => "unknown end".to_owned(),
-    }
-}
-
-/// Reads `out.len()` little-endian f64s.
-fn read_f64s(reader: &mut impl Read, out: &mut [f64]) -> std::io::Result<()> {
-    let mut bytes = [0u8; 8];
-    for v in out {
-        reader.read_exact(&mut bytes)?;
-        *v = f64::from_le_bytes(bytes);
-    }
-    Ok(())
+/// The worker's slave of `cosim ilc`: the plant as [`arm_slave`] sets it up in process.
+fn ilc_worker(args: &IlcArgs) -> anyhow::Result<(cosim::master::FmuSlave, Vec<(String, String)>)> {
+    let trajectory = super::ilc::trajectory(args.trajectory.as_deref())?;
+    let config = args.plant_config();
+    let fmu = fmi_import::Fmu::open(&args.fmu)
+        .with_context(|| format!("cannot open FMU {}", args.fmu.display()))?;
+    let records = run_records(&fmu, &config)?;
+    let slave = arm_slave(&fmu, "plant", &*trajectory as &dyn Trajectory, &config)
+        .with_context(|| format!("cannot set up the ILC experiment on {}", args.fmu.display()))?;
+    Ok((slave, records))
 }
 
 fn kind_char(kind: ColumnKind) -> char {

@@ -41,7 +41,7 @@ enum Command {
     /// exit status 1 when there is any.
     Validate(validate::ValidateArgs),
     /// Run an iterative-learning-control experiment on the TwoLinkArm plant FMU.
-    Ilc(ilc::IlcArgs),
+    Ilc(Box<ilc::IlcArgs>),
     /// Compare the learning curves of several `cosim ilc` results (table and plot).
     Compare(compare::CompareArgs),
     /// Run one ILC experiment per parameter set (grid or Monte Carlo) in parallel.
@@ -50,9 +50,9 @@ enum Command {
     SweepMerge(sweep::SweepMergeArgs),
     /// Simulate an SSP 1.0 system (.ssp or .ssd) of FMUs and write all outputs as CSV.
     Run(run::RunArgs),
-    /// The child process of `simulate --isolate` (internal).
-    #[command(name = "__fmu-worker", hide = true)]
-    FmuWorker(simulate::SimulateArgs),
+    /// The child process of `simulate --isolate` and `ilc --isolate` (internal).
+    #[command(name = "__fmu-worker", hide = true, subcommand)]
+    FmuWorker(isolate::WorkerCommand),
 }
 
 /// How a successful command ended.

@@ -8,8 +8,8 @@ use atomic_write::write_atomically;
 use clap::Args;
 use cosim::master::input::InputKind;
 use cosim::master::{
-    first_non_finite, recorded_variables, simulate, simulate_with, FmuSlave, InputTable, Restart,
-    SimulationSpec, Slave, SlaveSetup,
+    first_non_finite, recorded_variables, simulate, simulate_with, EndingSlave, FmuSlave,
+    InputTable, Restart, SimulationSpec, Slave, SlaveSetup,
 };
 use cosim::output::{partial_path, write_result_csv, ColumnKind, PartialCsv, RealFormat};
 use fmi_import::{Fmu, OpenOptions};
@@ -66,11 +66,8 @@ pub struct SimulateArgs {
     /// non-finite value is reported (variable and time) and the exit status is non-zero.
     #[arg(long)]
     allow_non_finite: bool,
-    /// Run the FMU instance in a child process (this program, talking over pipes): a crash
-    /// of the FMU becomes an error naming the FMU, the function and the signal, and the rows
-    /// computed so far are kept (in `--out`'s `.partial` file).
-    #[arg(long)]
-    pub(super) isolate: bool,
+    #[command(flatten)]
+    pub(super) isolation: super::isolate::IsolateArgs,
 }
 
 /// Runs the simulation and writes the result.
@@ -86,8 +83,8 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         .as_deref()
         .map(InputTable::from_csv)
         .transpose()?;
-    let mut prepared: Prepared<dyn EndingSlave> = if args.isolate {
-        super::isolate::spawn(args, input)?
+    let mut prepared: Prepared<dyn EndingSlave> = if args.isolation.isolate {
+        super::isolate::spawn_simulate(args, input)?
     } else {
         let in_process = prepare(args, input)?;
         Prepared {
@@ -124,9 +121,12 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         .out
         .as_ref()
         .map_or("standard output".to_owned(), |p| p.display().to_string());
-    slave.end().with_context(|| {
-        format!("the simulation completed and its results are in {shown}, but ending it failed")
-    })?;
+    slave
+        .end()
+        .map_err(|e| anyhow::anyhow!(e))
+        .with_context(|| {
+            format!("the simulation completed and its results are in {shown}, but ending it failed")
+        })?;
     match first_non_finite(names, &rows) {
         Some(found) if !args.allow_non_finite => Err(anyhow::anyhow!(
             "{found}; the results are written, --allow-non-finite accepts them"
@@ -181,18 +181,6 @@ pub(super) struct Prepared<S: ?Sized> {
     pub(super) names: Vec<String>,
     /// The result's column kinds.
     pub(super) kinds: Vec<ColumnKind>,
-}
-
-/// A slave whose end (fmi2Terminate) is reported.
-pub(super) trait EndingSlave: Slave {
-    /// Ends the simulation (fmi2Terminate).
-    fn end(&mut self) -> anyhow::Result<()>;
-}
-
-impl EndingSlave for FmuSlave {
-    fn end(&mut self) -> anyhow::Result<()> {
-        Ok(self.instance_mut().terminate()?)
-    }
 }
 
 /// In-process preparation (also what an isolated worker runs): opens the FMU, resolves

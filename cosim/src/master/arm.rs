@@ -129,19 +129,34 @@ pub fn arm_signals(n: usize) -> (Vec<String>, Vec<String>) {
     (inputs, outputs)
 }
 
-/// The controller settings with the run settings the memory depends on recorded in
-/// [`IlcSettings::extra`]: the model name, the friction model and each user parameter (as
-/// parsed, so `m1=6` and `m1=6.0` compare equal).
-pub fn settings_with_run(fmu: &Fmu, config: &ArmIlcConfig) -> Result<IlcSettings, ImportError> {
-    let mut settings = config.settings.clone();
-    let extra = &mut settings.extra;
-    extra.insert("model".into(), fmu.model_description().model_name.clone());
-    extra.insert("friction".into(), config.friction.name());
+/// The run settings the memory depends on, as [`IlcSettings::extra`] records them: the
+/// model name, the friction model and each user parameter (as parsed, so `m1=6` and
+/// `m1=6.0` compare equal).
+pub fn run_records(fmu: &Fmu, config: &ArmIlcConfig) -> Result<Vec<(String, String)>, ImportError> {
+    let mut records = vec![
+        (
+            "model".to_owned(),
+            fmu.model_description().model_name.clone(),
+        ),
+        ("friction".to_owned(), config.friction.name()),
+    ];
     for text in &config.parameters {
         let a = fmu.parse_assignment(text)?;
-        extra.insert(format!("param.{}", a.name), a.value.to_string());
+        records.push((format!("param.{}", a.name), a.value.to_string()));
     }
-    Ok(settings)
+    Ok(records)
+}
+
+/// The controller settings with the [`run_records`] in [`IlcSettings::extra`].
+pub fn settings_with_run(fmu: &Fmu, config: &ArmIlcConfig) -> Result<IlcSettings, ImportError> {
+    Ok(settings_with_records(config, run_records(fmu, config)?))
+}
+
+/// `config.settings` with `records` (from [`run_records`]) in [`IlcSettings::extra`].
+fn settings_with_records(config: &ArmIlcConfig, records: Vec<(String, String)>) -> IlcSettings {
+    let mut settings = config.settings.clone();
+    settings.extra.extend(records);
+    settings
 }
 
 /// Builds the experiment: the slave (instantiated as `name`, parameters applied,
@@ -169,20 +184,49 @@ pub fn arm_experiment_with_law(
     law: Box<dyn LearningLaw>,
     memory: Option<TrialMemory>,
 ) -> Result<IlcExperiment<FmuSlave>, MasterError> {
-    let settings = settings_with_run(fmu, config)?;
-    let controller =
-        IlcController::with_law(trajectory.clone(), &settings, config.step, law, memory)?;
+    let records = run_records(fmu, config)?;
+    let controller = arm_controller(trajectory.clone(), config, records, law, memory)?;
+    let slave = arm_slave(fmu, name, &*trajectory, config)?;
+    IlcExperiment::new(slave, controller)
+}
+
+/// The controller of an arm experiment with the law `law`, new or resumed from `memory`,
+/// its settings `config.settings` with the `records` of the plant ([`run_records`]).
+pub fn arm_controller(
+    trajectory: Arc<dyn Trajectory>,
+    config: &ArmIlcConfig,
+    records: Vec<(String, String)>,
+    law: Box<dyn LearningLaw>,
+    memory: Option<TrialMemory>,
+) -> Result<IlcController, MasterError> {
+    let settings = settings_with_records(config, records);
+    Ok(IlcController::with_law(
+        trajectory,
+        &settings,
+        config.step,
+        law,
+        memory,
+    )?)
+}
+
+/// The plant of an arm experiment: `fmu` instantiated as `name`, with the parameters of
+/// `config` and the initial state of `trajectory` ([`arm_parameters`]), initialized.
+pub fn arm_slave(
+    fmu: &Fmu,
+    name: &str,
+    trajectory: &dyn Trajectory,
+    config: &ArmIlcConfig,
+) -> Result<FmuSlave, MasterError> {
     let (inputs, outputs) = arm_signals(trajectory.n_joints());
     let setup = SlaveSetup {
         inputs,
         outputs,
-        parameters: arm_parameters(fmu, &*trajectory, config)?,
+        parameters: arm_parameters(fmu, trajectory, config)?,
         start_time: 0.0,
         stop_time: Some(trajectory.duration()),
         restart: config.restart,
     };
-    let slave = FmuSlave::new(fmu, name, setup)?;
-    IlcExperiment::new(slave, controller)
+    Ok(FmuSlave::new(fmu, name, setup)?)
 }
 
 /// The model a model-based law (norm-optimal ILC) is linearised on: `model_fmu` (the plant

@@ -3,7 +3,7 @@
 //! before initialization, and two ways back to the initial state.
 
 use super::mixed_refs::MixedRefs;
-use super::slave::{Slave, SlaveError};
+use super::slave::{EndingSlave, Slave, SlaveError};
 use fmi_import::{Assignment, Fmu, FmuState, ImportError, Instance};
 use model_description::Causality;
 use std::fmt;
@@ -177,5 +177,12 @@ impl Slave for FmuSlave {
             }
         }
         Ok(())
+    }
+}
+
+impl EndingSlave for FmuSlave {
+    /// fmi2Terminate (the instance is freed when the slave is dropped).
+    fn end(&mut self) -> Result<(), SlaveError> {
+        Ok(self.instance.terminate()?)
     }
 }

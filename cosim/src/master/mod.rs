@@ -18,8 +18,8 @@ pub mod simulate;
 mod slave;
 
 pub use arm::{
-    arm_experiment, arm_experiment_with_law, arm_sensitivity_model, ArmIlcConfig, Friction,
-    FRICTION_PARAMETER,
+    arm_controller, arm_experiment, arm_experiment_with_law, arm_sensitivity_model, arm_slave,
+    run_records, ArmIlcConfig, Friction, FRICTION_PARAMETER,
 };
 pub use error::MasterError;
 pub use fmu_slave::{FmuSlave, Restart, SlaveSetup};
@@ -32,4 +32,4 @@ pub use non_finite::{first_non_finite, NonFinite};
 pub use recording::{recorded_outputs, recorded_variables, Recorded};
 pub use sensitivity::{Difference, FiniteDifference, Linearisation, SensitivityModel};
 pub use simulate::{simulate, simulate_with, SimulationSpec, MAX_STEPS};
-pub use slave::{Slave, SlaveError};
+pub use slave::{EndingSlave, Slave, SlaveError};

@@ -32,3 +32,43 @@ pub trait Slave {
     /// same parameters.
     fn restart(&mut self) -> Result<(), SlaveError>;
 }
+
+/// A slave whose simulation is ended explicitly (fmi2Terminate; for an isolated slave also
+/// the end of its process), with the outcome reported: a failure there comes after every
+/// result was computed, and the caller keeps them.
+pub trait EndingSlave: Slave {
+    /// Ends the simulation; the slave is not stepped afterwards.
+    fn end(&mut self) -> Result<(), SlaveError>;
+}
+
+impl<S: Slave + ?Sized> Slave for Box<S> {
+    fn n_inputs(&self) -> usize {
+        (**self).n_inputs()
+    }
+
+    fn n_outputs(&self) -> usize {
+        (**self).n_outputs()
+    }
+
+    fn set_inputs(&mut self, u: &[f64]) -> Result<(), SlaveError> {
+        (**self).set_inputs(u)
+    }
+
+    fn do_step(&mut self, t: f64, h: f64) -> Result<(), SlaveError> {
+        (**self).do_step(t, h)
+    }
+
+    fn get_outputs(&mut self, y: &mut [f64]) -> Result<(), SlaveError> {
+        (**self).get_outputs(y)
+    }
+
+    fn restart(&mut self) -> Result<(), SlaveError> {
+        (**self).restart()
+    }
+}
+
+impl<S: EndingSlave + ?Sized> EndingSlave for Box<S> {
+    fn end(&mut self) -> Result<(), SlaveError> {
+        (**self).end()
+    }
+}

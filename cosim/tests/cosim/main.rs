@@ -11,6 +11,7 @@ mod ilc_loop;
 mod ilc_resume;
 mod importer_findings;
 mod inspect_reads_only;
+mod isolate_ilc;
 mod isolate_simulate;
 mod kill_fixtures;
 mod non_finite_outputs;

@@ -1,0 +1,248 @@
+//! [`WorkerProcess`]: the child process that hosts an FMU instance, as the master sees it:
+//! started in a process group of its own (a terminal's Ctrl-C reaches only the master, which
+//! decides when the worker ends) with `PR_SET_PDEATHSIG` = SIGKILL (a master that dies, even
+//! by SIGKILL, takes it along), its `TMPDIR` a directory of the master's (listed with
+//! [`atomic_write::list_temporary`]), so that whatever the worker leaves there, e.g. the FMU
+//! it unpacked when it was killed, is removed by the master; reads of its answers with a
+//! deadline (`poll(2)`); and its end, waited for with a deadline and forced by SIGKILL.
+
+use std::ffi::OsString;
+use std::io::{self, BufWriter, Read, Write};
+use std::os::fd::AsRawFd;
+use std::os::unix::process::{CommandExt, ExitStatusExt};
+use std::path::Path;
+use std::process::{Child, ChildStdin, ChildStdout, Command, ExitStatus, Stdio};
+use std::time::{Duration, Instant};
+
+/// How a read of the worker's answers ended short.
+#[derive(Debug)]
+pub(super) enum ReadFailure {
+    /// The worker closed its end (it ended) or the pipe failed.
+    Closed,
+    /// The deadline passed.
+    TimedOut,
+}
+
+/// The running worker: its pipes, its temporary directory and the process.
+pub(super) struct WorkerProcess {
+    child: Child,
+    /// `None` once closed, which tells the worker to end.
+    requests: Option<BufWriter<ChildStdin>>,
+    answers: ChildStdout,
+    /// Bytes read from `answers` and not yet taken: `buffer[start..end]`.
+    buffer: Vec<u8>,
+    start: usize,
+    end: usize,
+    /// The worker's `TMPDIR`, removed once the worker has ended.
+    tmpdir: Option<tempfile::TempDir>,
+    /// How it ended, once known.
+    status: Option<ExitStatus>,
+}
+
+impl WorkerProcess {
+    /// Starts `program args` as a worker.
+    pub(super) fn spawn(program: &Path, args: &[OsString]) -> io::Result<Self> {
+        let tmpdir = tempfile::Builder::new()
+            .prefix("cosim-isolated-")
+            .tempdir()?;
+        atomic_write::list_temporary(tmpdir.path());
+        let parent = std::process::id();
+        let mut command = Command::new(program);
+        command
+            .args(args)
+            .env("TMPDIR", tmpdir.path())
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::inherit())
+            .process_group(0);
+        // SAFETY: prctl and getppid are async-signal-safe and touch no memory of the parent.
+        unsafe {
+            command.pre_exec(move || {
+                if libc::prctl(libc::PR_SET_PDEATHSIG, libc::SIGKILL) != 0 {
+                    return Err(io::Error::last_os_error());
+                }
+                // The master may have died before the prctl: then nobody waits for us.
+                if libc::getppid() as u32 != parent {
+                    libc::_exit(1);
+                }
+                Ok(())
+            });
+        }
+        let mut child = match command.spawn() {
+            Ok(child) => child,
+            Err(e) => {
+                atomic_write::unlist_temporary(tmpdir.path());
+                return Err(e);
+            }
+        };
+        let requests = child.stdin.take().map(BufWriter::new);
+        let answers = child.stdout.take().expect("stdout is piped");
+        Ok(Self {
+            child,
+            requests,
+            answers,
+            buffer: vec![0; 1 << 16],
+            start: 0,
+            end: 0,
+            tmpdir: Some(tmpdir),
+            status: None,
+        })
+    }
+
+    /// Queues `bytes` for the worker (sent by [`WorkerProcess::flush`]).
+    pub(super) fn send(&mut self, bytes: &[u8]) -> io::Result<()> {
+        match &mut self.requests {
+            Some(requests) => requests.write_all(bytes),
+            None => Err(io::ErrorKind::BrokenPipe.into()),
+        }
+    }
+
+    /// Sends what is queued.
+    pub(super) fn flush(&mut self) -> io::Result<()> {
+        match &mut self.requests {
+            Some(requests) => requests.flush(),
+            None => Err(io::ErrorKind::BrokenPipe.into()),
+        }
+    }
+
+    /// Reads exactly `out.len()` bytes of answers, waiting until `deadline` at most.
+    pub(super) fn read_exact(
+        &mut self,
+        out: &mut [u8],
+        deadline: Option<Instant>,
+    ) -> Result<(), ReadFailure> {
+        let mut filled = 0;
+        while filled < out.len() {
+            if self.start == self.end {
+                self.fill(deadline)?;
+            }
+            let n = (self.end - self.start).min(out.len() - filled);
+            out[filled..filled + n].copy_from_slice(&self.buffer[self.start..self.start + n]);
+            self.start += n;
+            filled += n;
+        }
+        Ok(())
+    }
+
+    /// Reads what the worker has written into the empty buffer, waiting until `deadline`.
+    fn fill(&mut self, deadline: Option<Instant>) -> Result<(), ReadFailure> {
+        if let Some(deadline) = deadline {
+            wait_readable(self.answers.as_raw_fd(), deadline)?;
+        }
+        loop {
+            match self.answers.read(&mut self.buffer) {
+                Ok(0) => return Err(ReadFailure::Closed),
+                Ok(n) => {
+                    (self.start, self.end) = (0, n);
+                    return Ok(());
+                }
+                Err(e) if e.kind() == io::ErrorKind::Interrupted => continue,
+                Err(_) => return Err(ReadFailure::Closed),
+            }
+        }
+    }
+
+    /// Closes the requests pipe (the worker then ends) and waits for the worker until
+    /// `deadline`, killing it when the deadline passes; returns how it ended and whether it
+    /// had to be killed.
+    pub(super) fn close(&mut self, deadline: Option<Instant>) -> io::Result<(ExitStatus, bool)> {
+        if let Some(mut requests) = self.requests.take() {
+            // A worker that died cannot take the rest; how it ended is what counts.
+            let _ = requests.flush();
+        }
+        if let Some(status) = self.status {
+            return Ok((status, false));
+        }
+        let mut killed = false;
+        let status = loop {
+            if let Some(status) = self.child.try_wait()? {
+                break status;
+            }
+            match deadline {
+                Some(deadline) if Instant::now() >= deadline => {
+                    self.kill();
+                    killed = true;
+                }
+                Some(_) => std::thread::sleep(Duration::from_millis(1)),
+                None => break self.child.wait()?,
+            }
+        };
+        self.status = Some(status);
+        self.remove_tmpdir();
+        Ok((status, killed))
+    }
+
+    /// Kills the worker (SIGKILL) and reaps it.
+    pub(super) fn kill(&mut self) {
+        drop(self.requests.take());
+        let _ = self.child.kill();
+        if let Ok(status) = self.child.wait() {
+            self.status = Some(status);
+        }
+        self.remove_tmpdir();
+    }
+
+    /// Removes the worker's `TMPDIR` (and unlists it), once the worker has ended.
+    fn remove_tmpdir(&mut self) {
+        if let Some(dir) = self.tmpdir.take() {
+            atomic_write::unlist_temporary(dir.path());
+        }
+    }
+}
+
+impl Drop for WorkerProcess {
+    /// A worker still running is told to end, and killed if it has not after a second: no
+    /// worker outlives its master's proxy, and its `TMPDIR` goes with it.
+    fn drop(&mut self) {
+        if self.status.is_none() {
+            let _ = self.close(Some(Instant::now() + Duration::from_secs(1)));
+        }
+        self.remove_tmpdir();
+    }
+}
+
+/// Waits until `fd` can be read (data, or the other end closed) or `deadline` passes.
+fn wait_readable(fd: i32, deadline: Instant) -> Result<(), ReadFailure> {
+    loop {
+        let left = deadline.saturating_duration_since(Instant::now());
+        if left.is_zero() {
+            return Err(ReadFailure::TimedOut);
+        }
+        // Rounded up, so that the wait never ends before the deadline.
+        let ms = left.as_micros().div_ceil(1000).min(i32::MAX as u128) as i32;
+        let mut poll = libc::pollfd {
+            fd,
+            events: libc::POLLIN,
+            revents: 0,
+        };
+        // SAFETY: one valid pollfd.
+        match unsafe { libc::poll(&mut poll, 1, ms) } {
+            n if n > 0 => return Ok(()),
+            0 => continue,
+            _ if io::Error::last_os_error().kind() == io::ErrorKind::Interrupted => continue,
+            _ => return Err(ReadFailure::Closed),
+        }
+    }
+}
+
+/// How a process ended: `killed by signal 11 (SIGSEGV)` or `exit status 70`.
+pub(super) fn describe(status: ExitStatus) -> String {
+    match (status.signal(), status.code()) {
+        (Some(signal), _) => {
+            let name = match signal {
+                libc::SIGILL => "SIGILL",
+                libc::SIGABRT => "SIGABRT",
+                libc::SIGBUS => "SIGBUS",
+                libc::SIGFPE => "SIGFPE",
+                libc::SIGKILL => "SIGKILL",
+                libc::SIGSEGV => "SIGSEGV",
+                libc::SIGTERM => "SIGTERM",
+                libc::SIGINT => "SIGINT",
+                _ => "another signal",
+            };
+            format!("killed by signal {signal} ({name})")
+        }
+        (None, Some(code)) => format!("exit status {code}"),
+        (None, None) => "unknown end".to_owned(),
+    }
+}
