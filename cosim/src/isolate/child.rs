@@ -4,24 +4,15 @@
 //! by SIGKILL, takes it along), its `TMPDIR` a directory of the master's (listed with
 //! [`atomic_write::list_temporary`]), so that whatever the worker leaves there, e.g. the FMU
 //! it unpacked when it was killed, is removed by the master; reads of its answers with a
-//! deadline (`poll(2)`); and its end, waited for with a deadline and forced by SIGKILL.
+//! deadline (`pipe`); and its end, waited for with a deadline and forced by SIGKILL.
 
+use super::pipe::{read_some, set_nonblocking, ReadFailure};
 use std::ffi::OsString;
-use std::io::{self, BufWriter, Read, Write};
-use std::os::fd::AsRawFd;
+use std::io::{self, BufWriter, Write};
 use std::os::unix::process::{CommandExt, ExitStatusExt};
 use std::path::Path;
 use std::process::{Child, ChildStdin, ChildStdout, Command, ExitStatus, Stdio};
 use std::time::{Duration, Instant};
-
-/// How a read of the worker's answers ended short.
-#[derive(Debug)]
-pub(super) enum ReadFailure {
-    /// The worker closed its end (it ended) or the pipe failed.
-    Closed,
-    /// The deadline passed.
-    TimedOut,
-}
 
 /// The running worker: its pipes, its temporary directory and the process.
 pub(super) struct WorkerProcess {
@@ -77,6 +68,7 @@ impl WorkerProcess {
         };
         let requests = child.stdin.take().map(BufWriter::new);
         let answers = child.stdout.take().expect("stdout is piped");
+        set_nonblocking(&answers)?;
         Ok(Self {
             child,
             requests,
@@ -126,20 +118,9 @@ impl WorkerProcess {
 
     /// Reads what the worker has written into the empty buffer, waiting until `deadline`.
     fn fill(&mut self, deadline: Option<Instant>) -> Result<(), ReadFailure> {
-        if let Some(deadline) = deadline {
-            wait_readable(self.answers.as_raw_fd(), deadline)?;
-        }
-        loop {
-            match self.answers.read(&mut self.buffer) {
-                Ok(0) => return Err(ReadFailure::Closed),
-                Ok(n) => {
-                    (self.start, self.end) = (0, n);
-                    return Ok(());
-                }
-                Err(e) if e.kind() == io::ErrorKind::Interrupted => continue,
-                Err(_) => return Err(ReadFailure::Closed),
-            }
-        }
+        let n = read_some(&mut self.answers, &mut self.buffer, deadline)?;
+        (self.start, self.end) = (0, n);
+        Ok(())
     }
 
     /// Closes the requests pipe (the worker then ends) and waits for the worker until
@@ -198,30 +179,6 @@ impl Drop for WorkerProcess {
             let _ = self.close(Some(Instant::now() + Duration::from_secs(1)));
         }
         self.remove_tmpdir();
-    }
-}
-
-/// Waits until `fd` can be read (data, or the other end closed) or `deadline` passes.
-fn wait_readable(fd: i32, deadline: Instant) -> Result<(), ReadFailure> {
-    loop {
-        let left = deadline.saturating_duration_since(Instant::now());
-        if left.is_zero() {
-            return Err(ReadFailure::TimedOut);
-        }
-        // Rounded up, so that the wait never ends before the deadline.
-        let ms = left.as_micros().div_ceil(1000).min(i32::MAX as u128) as i32;
-        let mut poll = libc::pollfd {
-            fd,
-            events: libc::POLLIN,
-            revents: 0,
-        };
-        // SAFETY: one valid pollfd.
-        match unsafe { libc::poll(&mut poll, 1, ms) } {
-            n if n > 0 => return Ok(()),
-            0 => continue,
-            _ if io::Error::last_os_error().kind() == io::ErrorKind::Interrupted => continue,
-            _ => return Err(ReadFailure::Closed),
-        }
     }
 }
 

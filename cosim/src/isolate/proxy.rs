@@ -8,7 +8,8 @@
 //! at most [`Isolation::call_timeout`] after the one before it arrived, i.e. as long as the
 //! worker took for that call.
 
-use super::child::{describe, ReadFailure, WorkerProcess};
+use super::child::{describe, WorkerProcess};
+use super::pipe::ReadFailure;
 use super::protocol::{self, Greeting};
 use crate::master::{EndingSlave, Slave, SlaveError};
 use serde::de::DeserializeOwned;

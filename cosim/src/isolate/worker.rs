@@ -4,6 +4,7 @@
 //! greets the master and serves its requests on a [`EndingSlave`] until the master closes
 //! the pipe.
 
+use super::pipe::{set_nonblocking, SpinningReader};
 use super::protocol::{self, Greeting};
 use crate::master::EndingSlave;
 use serde::Serialize;
@@ -13,7 +14,7 @@ use std::os::fd::{AsRawFd, FromRawFd, OwnedFd};
 
 /// The protocol's pipes of a worker process.
 pub struct WorkerChannel {
-    requests: BufReader<File>,
+    requests: BufReader<SpinningReader<File>>,
     answers: BufWriter<File>,
 }
 
@@ -30,8 +31,9 @@ impl WorkerChannel {
                 return Err(io::Error::last_os_error());
             }
         }
+        set_nonblocking(&requests)?;
         Ok(Self {
-            requests: BufReader::new(File::from(requests)),
+            requests: BufReader::new(SpinningReader(File::from(requests))),
             answers: BufWriter::new(File::from(answers)),
         })
     }
