@@ -10,7 +10,7 @@
 //!   next that has one: a communication step is one round trip.
 //! - [`WorkerChannel`] (`worker`): the child's side, which serves any `EndingSlave`.
 //! - `protocol`: the messages; `child`: the worker process (its process group, its death with
-//!   the master, its `TMPDIR`); `pipe`: reads that spin briefly, then wait, until a deadline.
+//!   the master, its `TMPDIR`); `pipe`: reads that retry briefly, then wait, until a deadline.
 //!
 //! What a command adds is how its worker builds the slave (the `cosim` CLI starts its own
 //! binary as `cosim __fmu-worker COMMAND ARGS`, `cli/isolate.rs`) and what the greeting tells

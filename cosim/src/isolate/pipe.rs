@@ -1,13 +1,15 @@
 //! Reading a pipe of the protocol: the descriptor is non-blocking, and a read that finds it
-//! empty spins for up to [`SPIN`] (the other side usually answers within microseconds, and a
-//! process that sleeps in `poll` must then be woken and scheduled, which costs more than the
-//! FMU's step), then waits in `poll(2)`, until a deadline if there is one.
+//! empty retries for up to [`SPIN`], yielding the processor between tries (the other side
+//! usually answers within microseconds, and a process asleep in `poll` must be woken and
+//! scheduled, which costs more than the FMU's step; yielding rather than spinning hands the
+//! core to the other side when both share it, as on a loaded machine), then waits in
+//! `poll(2)`, until a deadline if there is one. The figures are in docs/reliability.md.
 
 use std::io::{self, Read};
 use std::os::fd::AsRawFd;
 use std::time::{Duration, Instant};
 
-/// How long a read spins before it sleeps.
+/// How long a read retries (yielding) before it sleeps.
 pub(super) const SPIN: Duration = Duration::from_micros(50);
 
 /// How a read ended short.
@@ -32,14 +34,14 @@ pub(super) fn set_nonblocking(fd: &impl AsRawFd) -> io::Result<()> {
     Ok(())
 }
 
-/// Reads at least one byte into `buffer` from the non-blocking `pipe` (spinning, then
+/// Reads at least one byte into `buffer` from the non-blocking `pipe` (retrying, then
 /// waiting until `deadline`); returns how many.
 pub(super) fn read_some(
     pipe: &mut (impl Read + AsRawFd),
     buffer: &mut [u8],
     deadline: Option<Instant>,
 ) -> Result<usize, ReadFailure> {
-    let mut spin_until = None;
+    let mut retry_until = None;
     loop {
         match pipe.read(buffer) {
             Ok(0) => return Err(ReadFailure::Closed),
@@ -47,8 +49,8 @@ pub(super) fn read_some(
             Err(e) if e.kind() == io::ErrorKind::Interrupted => continue,
             Err(e) if e.kind() == io::ErrorKind::WouldBlock => {
                 let now = Instant::now();
-                if now < *spin_until.get_or_insert(now + SPIN) {
-                    std::hint::spin_loop();
+                if now < *retry_until.get_or_insert(now + SPIN) {
+                    std::thread::yield_now();
                     continue;
                 }
                 wait_readable(pipe.as_raw_fd(), deadline)?;
@@ -87,11 +89,11 @@ fn wait_readable(fd: i32, deadline: Option<Instant>) -> Result<(), ReadFailure> 
     }
 }
 
-/// A non-blocking pipe read as a blocking [`Read`] (spinning, then waiting without a
+/// A non-blocking pipe read as a blocking [`Read`] (retrying, then waiting without a
 /// deadline): what the worker reads its requests through.
-pub(super) struct SpinningReader<R>(pub(super) R);
+pub(super) struct RetryingReader<R>(pub(super) R);
 
-impl<R: Read + AsRawFd> Read for SpinningReader<R> {
+impl<R: Read + AsRawFd> Read for RetryingReader<R> {
     fn read(&mut self, buffer: &mut [u8]) -> io::Result<usize> {
         if buffer.is_empty() {
             return Ok(0);

@@ -4,7 +4,7 @@
 //! greets the master and serves its requests on a [`EndingSlave`] until the master closes
 //! the pipe.
 
-use super::pipe::{set_nonblocking, SpinningReader};
+use super::pipe::{set_nonblocking, RetryingReader};
 use super::protocol::{self, Greeting};
 use crate::master::EndingSlave;
 use serde::Serialize;
@@ -14,7 +14,7 @@ use std::os::fd::{AsRawFd, FromRawFd, OwnedFd};
 
 /// The protocol's pipes of a worker process.
 pub struct WorkerChannel {
-    requests: BufReader<SpinningReader<File>>,
+    requests: BufReader<RetryingReader<File>>,
     answers: BufWriter<File>,
 }
 
@@ -33,7 +33,7 @@ impl WorkerChannel {
         }
         set_nonblocking(&requests)?;
         Ok(Self {
-            requests: BufReader::new(SpinningReader(File::from(requests))),
+            requests: BufReader::new(RetryingReader(File::from(requests))),
             answers: BufWriter::new(File::from(answers)),
         })
     }
