@@ -1,15 +1,19 @@
 //! `cosim simulate --isolate`: the FMU instance runs in a child process (`cosim
 //! __fmu-worker`); its results equal the in-process run's, and a crash of the FMU is an
-//! error naming the FMU, the function and the signal, with the rows computed so far kept.
+//! error naming the FMU, the function and the signal, and a hang one that --call-timeout
+//! ends, with the rows computed so far kept.
 
 use std::path::Path;
 use std::process::Command;
 
 use test_support::stub::{compile_stub, stub_description, stub_fmu_with, stub_library};
 
-/// Exit status and stderr of `cosim simulate fmu --stop 0.1 --step 0.01 --out OUT extra`.
+/// Exit status and stderr of `cosim simulate fmu --stop 0.1 --step 0.01 --out OUT extra`
+/// in `dir`, with TMPDIR `dir/tmp`.
 fn simulate(fmu: &Path, dir: &Path, out: &str, extra: &[&str]) -> (Option<i32>, String) {
+    std::fs::create_dir_all(dir.join("tmp")).unwrap();
     let run = Command::new(env!("CARGO_BIN_EXE_cosim"))
+        .env("TMPDIR", dir.join("tmp"))
         .arg("simulate")
         .arg(fmu)
         .args(["--stop", "0.1", "--step", "0.01", "--out", out])
@@ -73,4 +77,56 @@ fn a_segfault_in_an_isolated_fmu_is_named_and_the_rows_are_kept() {
         "header and t = 0 … 0.05: {partial}"
     );
     assert!(!dir.path().join("out.csv").exists());
+    // The worker's unpacked FMU, which its crash left, went with its TMPDIR.
+    let left: Vec<_> = std::fs::read_dir(dir.path().join("tmp")).unwrap().collect();
+    assert!(left.is_empty(), "left in TMPDIR: {left:?}");
+}
+
+#[test]
+fn a_hang_in_an_isolated_fmu_is_ended_by_the_call_timeout_keeping_the_rows() {
+    let dir = tempfile::tempdir().unwrap();
+    let library = compile_stub(&["-DSTUB_HANG_IN_DOSTEP=0.055"]);
+    let fmu = stub_fmu_with(dir.path(), "Hang.fmu", &stub_description(), &library);
+    let tmp = dir.path().join("tmp");
+    std::fs::create_dir(&tmp).unwrap();
+    let started = std::time::Instant::now();
+    let run = Command::new(env!("CARGO_BIN_EXE_cosim"))
+        .arg("simulate")
+        .arg(&fmu)
+        .args(["--stop", "0.1", "--step", "0.01", "--out", "out.csv"])
+        .args(["--isolate", "--call-timeout", "0.5"])
+        .current_dir(dir.path())
+        .env("TMPDIR", &tmp)
+        .output()
+        .unwrap();
+    let elapsed = started.elapsed();
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert_eq!(run.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("Hang.fmu: fmi2DoStep (t = 0.05) exceeded --call-timeout 0.5 s")
+            && stderr.contains("the rows computed so far are in out.csv.partial"),
+        "{stderr}"
+    );
+    assert!(
+        elapsed >= std::time::Duration::from_millis(500)
+            && elapsed < std::time::Duration::from_secs(20),
+        "{elapsed:?}"
+    );
+    let partial = std::fs::read_to_string(dir.path().join("out.csv.partial")).unwrap();
+    assert_eq!(
+        partial.lines().count(),
+        7,
+        "header and t = 0 … 0.05: {partial}"
+    );
+    let left: Vec<_> = std::fs::read_dir(&tmp).unwrap().collect();
+    assert!(left.is_empty(), "left in TMPDIR: {left:?}");
+}
+
+#[test]
+fn the_call_timeout_needs_isolate() {
+    let dir = tempfile::tempdir().unwrap();
+    let fmu = stub_fmu_with(dir.path(), "Stub.fmu", &stub_description(), stub_library());
+    let (status, stderr) = simulate(&fmu, dir.path(), "out.csv", &["--call-timeout", "1"]);
+    assert_eq!(status, Some(2), "{stderr}");
+    assert!(stderr.contains("--isolate"), "{stderr}");
 }
