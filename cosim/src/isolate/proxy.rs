@@ -222,16 +222,7 @@ impl IsolatedSlave {
                     let message = String::from_utf8_lossy(&self.answer).into_owned();
                     first_failure.get_or_insert(IsolateError::Failed(message));
                 }
-                (other, _) => {
-                    let error = IsolateError::Protocol {
-                        fmu: self.fmu.clone(),
-                        call: call.name(),
-                        what: format!("unknown answer byte {other}"),
-                    };
-                    self.gone = Some(error.to_string());
-                    self.process.kill();
-                    return Err(error);
-                }
+                (other, _) => return Err(self.broken(call, format!("unknown answer byte {other}"))),
             }
         }
         first_failure.map_or(Ok(()), Err)
@@ -243,14 +234,10 @@ impl IsolatedSlave {
         self.read(call, &mut len, deadline)?;
         let len = u32::from_le_bytes(len) as usize;
         if len > protocol::MAX_MESSAGE {
-            let error = IsolateError::Protocol {
-                fmu: self.fmu.clone(),
-                call: call.name(),
-                what: format!("a message of {len} bytes, more than the limit"),
-            };
-            self.gone = Some(error.to_string());
-            self.process.kill();
-            return Err(error);
+            return Err(self.broken(
+                call,
+                format!("a message of {len} bytes, more than the limit"),
+            ));
         }
         let mut bytes = std::mem::take(&mut self.answer);
         bytes.resize(len, 0);
@@ -281,6 +268,19 @@ impl IsolatedSlave {
                 Err(error)
             }
         }
+    }
+
+    /// Kills a worker that broke the protocol answering `call` (`what`), and returns the
+    /// error.
+    fn broken(&mut self, call: Call, what: String) -> IsolateError {
+        let error = IsolateError::Protocol {
+            fmu: self.fmu.clone(),
+            call: call.name(),
+            what,
+        };
+        self.gone = Some(error.to_string());
+        self.process.kill();
+        error
     }
 
     /// The error of a worker that ended during `call`, with how it ended.

@@ -5,8 +5,8 @@
 
 use std::os::unix::process::ExitStatusExt;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
-use std::time::{Duration, Instant};
+use std::process::{Command, Output};
+use std::time::Duration;
 
 use test_support::stub::{compile_stub, stub_arm_description, stub_fmu_with};
 
@@ -30,7 +30,8 @@ fn ilc_on_stub(dir: &Path, extra: &[&str]) -> (Output, Duration) {
 fn ilc_on_stub_into(dir: &Path, out: &str, tmp: &str, extra: &[&str]) -> (Output, Duration) {
     let tmp = dir.join(tmp);
     std::fs::create_dir_all(&tmp).unwrap();
-    let mut child = Command::new(env!("CARGO_BIN_EXE_cosim"))
+    let mut command = Command::new(env!("CARGO_BIN_EXE_cosim"));
+    command
         .args(["ilc", "--fmu", "Arm.fmu", "--friction", "normal"])
         .args([
             "--trajectory",
@@ -43,21 +44,8 @@ fn ilc_on_stub_into(dir: &Path, out: &str, tmp: &str, extra: &[&str]) -> (Output
         .args(["--out", out])
         .args(extra)
         .current_dir(dir)
-        .env("TMPDIR", &tmp)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let started = Instant::now();
-    while child.try_wait().unwrap().is_none() {
-        if started.elapsed() > Duration::from_secs(60) {
-            child.kill().unwrap();
-            panic!("cosim ilc ran for more than a minute");
-        }
-        std::thread::sleep(Duration::from_millis(10));
-    }
-    let elapsed = started.elapsed();
-    (child.wait_with_output().unwrap(), elapsed)
+        .env("TMPDIR", &tmp);
+    crate::cosim_cli::within(Duration::from_secs(60), &mut command)
 }
 
 /// The trial numbers of `dir/out/summary.csv`.
@@ -139,70 +127,65 @@ fn an_isolated_ilc_run_equals_the_in_process_run_bit_for_bit() {
     assert!(error_l1(rows[2]) < error_l1(rows[0]), "{summary}");
 }
 
+/// `cosim ilc --isolate extra` on the Stub arm compiled with `switch` from trial 2 on:
+/// asserts exit status 1, an error of trial 2 naming the FMU, and trial 1 kept with nothing
+/// left behind; returns stderr and how long the run took.
+fn failing_in_trial_2(switch: &str, extra: &[&str]) -> (String, Duration) {
+    let dir = tempfile::tempdir().unwrap();
+    stub_arm(dir.path(), &[switch, "-DSTUB_FROM_RUN=2"]);
+    let args: Vec<&str> = ["--isolate"].iter().chain(extra).copied().collect();
+    let (output, elapsed) = ilc_on_stub(dir.path(), &args);
+    let stderr = String::from_utf8_lossy(&output.stderr).into_owned();
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("of trial 2") && stderr.contains("Arm.fmu"),
+        "{stderr}"
+    );
+    assert_trial_1_kept_and_cleaned_up(dir.path(), &stderr);
+    (stderr, elapsed)
+}
+
 #[test]
 fn a_segfault_in_trial_2_keeps_trial_1_and_names_the_function_and_signal() {
+    // In process the crash takes cosim down (the signal is cosim's own) and leaves the
+    // unpacked FMU behind.
     let dir = tempfile::tempdir().unwrap();
     stub_arm(
         dir.path(),
         &["-DSTUB_CRASH_IN_DOSTEP=0.105", "-DSTUB_FROM_RUN=2"],
     );
-    // In process the crash takes cosim down (the signal is cosim's own) and leaves the
-    // unpacked FMU behind.
-    let (output, _) = ilc_on_stub_into(dir.path(), "in-process", "tmp-in-process", &[]);
+    let (output, _) = ilc_on_stub_into(dir.path(), "out", "tmp", &[]);
     assert_eq!(
         output.status.signal(),
         Some(11),
         "cosim died by the FMU's SIGSEGV"
     );
-    let left = std::fs::read_dir(dir.path().join("tmp-in-process"))
-        .unwrap()
-        .count();
+    let left = std::fs::read_dir(dir.path().join("tmp")).unwrap().count();
     assert_eq!(left, 1, "the unpacked FMU of the crashed cosim");
-    let (output, _) = ilc_on_stub(dir.path(), &["--isolate"]);
-    let stderr = String::from_utf8_lossy(&output.stderr);
-    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    let (stderr, _) = failing_in_trial_2("-DSTUB_CRASH_IN_DOSTEP=0.105", &[]);
     assert!(
-        stderr.contains("of trial 2")
-            && stderr.contains("Arm.fmu died in fmi2DoStep (t = 0.1")
+        stderr.contains("died in fmi2DoStep (t = 0.1)")
             && stderr.contains("killed by signal 11 (SIGSEGV)"),
         "{stderr}"
     );
-    assert_trial_1_kept_and_cleaned_up(dir.path(), &stderr);
 }
 
 #[test]
 fn an_exit_in_trial_2_keeps_trial_1_and_names_the_function_and_status() {
-    let dir = tempfile::tempdir().unwrap();
-    stub_arm(
-        dir.path(),
-        &["-DSTUB_EXIT_IN_DOSTEP=0.105", "-DSTUB_FROM_RUN=2"],
-    );
-    let (output, _) = ilc_on_stub(dir.path(), &["--isolate"]);
-    let stderr = String::from_utf8_lossy(&output.stderr);
-    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    let (stderr, _) = failing_in_trial_2("-DSTUB_EXIT_IN_DOSTEP=0.105", &[]);
     // The importer's at-exit hook in the worker turns the FMU's exit(0) into status 70.
     assert!(
-        stderr.contains("of trial 2")
-            && stderr.contains("Arm.fmu died in fmi2DoStep (t = 0.1")
-            && stderr.contains("exit status 70"),
+        stderr.contains("died in fmi2DoStep (t = 0.1)") && stderr.contains("exit status 70"),
         "{stderr}"
     );
-    assert_trial_1_kept_and_cleaned_up(dir.path(), &stderr);
 }
 
 #[test]
 fn a_hang_in_trial_2_is_ended_by_the_call_timeout() {
-    let dir = tempfile::tempdir().unwrap();
-    stub_arm(
-        dir.path(),
-        &["-DSTUB_HANG_IN_DOSTEP=0.105", "-DSTUB_FROM_RUN=2"],
-    );
-    let (output, elapsed) = ilc_on_stub(dir.path(), &["--isolate", "--call-timeout", "1"]);
-    let stderr = String::from_utf8_lossy(&output.stderr);
-    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    let (stderr, elapsed) =
+        failing_in_trial_2("-DSTUB_HANG_IN_DOSTEP=0.105", &["--call-timeout", "1"]);
     assert!(
-        stderr.contains("of trial 2")
-            && stderr.contains("Arm.fmu: fmi2DoStep (t = 0.1) exceeded --call-timeout 1 s"),
+        stderr.contains("Arm.fmu: fmi2DoStep (t = 0.1) exceeded --call-timeout 1 s"),
         "{stderr}"
     );
     // The run waited for the timeout, and not much longer (trial 1 takes milliseconds).
@@ -210,7 +193,6 @@ fn a_hang_in_trial_2_is_ended_by_the_call_timeout() {
         elapsed >= Duration::from_secs(1) && elapsed < Duration::from_secs(20),
         "{elapsed:?}"
     );
-    assert_trial_1_kept_and_cleaned_up(dir.path(), &stderr);
 }
 
 #[test]

@@ -10,8 +10,8 @@
 //! without it.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
-use std::time::{Duration, Instant};
+use std::process::{Command, Output};
+use std::time::Duration;
 
 fn fmu(test: &str) -> Option<PathBuf> {
     let path = std::env::var_os("ILCOSIM_FMU")
@@ -325,22 +325,9 @@ fn merge_refuses_rows_that_contradict_the_spec() {
 /// Runs `cosim args`, killing it and failing the test if it takes longer than `limit`;
 /// returns its output.
 fn within(limit: Duration, args: &[&str]) -> Output {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_cosim"))
-        .args(args)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let started = Instant::now();
-    while child.try_wait().unwrap().is_none() {
-        if started.elapsed() > limit {
-            child.kill().unwrap();
-            child.wait().unwrap();
-            panic!("cosim {} ran longer than {limit:?}", args.join(" "));
-        }
-        std::thread::sleep(Duration::from_millis(20));
-    }
-    child.wait_with_output().unwrap()
+    let mut command = Command::new(env!("CARGO_BIN_EXE_cosim"));
+    command.args(args);
+    crate::cosim_cli::within(limit, &mut command).0
 }
 
 #[test]
