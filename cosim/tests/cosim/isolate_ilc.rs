@@ -211,3 +211,64 @@ fn the_stub_arm_runs_all_trials_when_it_misbehaves_in_none() {
     let left: Vec<_> = std::fs::read_dir(dir.path().join("tmp")).unwrap().collect();
     assert!(left.is_empty(), "left in TMPDIR: {left:?}");
 }
+
+#[test]
+fn ctrl_c_to_the_process_group_stops_an_isolated_run_after_its_trial() {
+    use std::os::unix::process::CommandExt;
+    let Some(fmu) = test_support::two_link_arm(module_path!()) else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let (out, tmp) = (dir.path().join("out"), dir.path().join("tmp"));
+    std::fs::create_dir(&tmp).unwrap();
+    // As a terminal's Ctrl-C does, the signal goes to cosim's whole process group; the
+    // worker, in a group of its own, does not get it, and the trial in progress completes.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_cosim"))
+        .args(["ilc", "--trials", "2000", "--isolate", "--fmu"])
+        .arg(&fmu)
+        .arg("--out")
+        .arg(&out)
+        .env("TMPDIR", &tmp)
+        .process_group(0)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let rows = |dir: &Path| {
+        std::fs::read_to_string(dir.join("summary.csv"))
+            .map_or(0, |s| s.lines().count().saturating_sub(1))
+    };
+    let started = std::time::Instant::now();
+    while rows(&out) < 3 {
+        assert!(child.try_wait().unwrap().is_none(), "cosim ilc ended early");
+        assert!(started.elapsed() < Duration::from_secs(120), "no progress");
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    let group = format!("-{}", child.id());
+    let status = Command::new("kill")
+        .args(["-INT", "--", &group])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let output = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(130), "{stderr}");
+    let stopped: usize = stderr
+        .split("stopped after trial ")
+        .nth(1)
+        .and_then(|rest| rest.split(';').next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("{stderr}"));
+    assert!((3..2000).contains(&stopped), "{stderr}");
+    assert_eq!(rows(&out), stopped, "{stderr}");
+    let memory = std::fs::read_to_string(out.join("memory.json")).unwrap();
+    assert!(
+        memory.contains(&format!("\"trials\": {stopped}"))
+            || memory.contains(&format!("\"trials\":{stopped}")),
+        "memory.json is not at trial {stopped}"
+    );
+    let left: Vec<_> = std::fs::read_dir(&tmp).unwrap().collect();
+    assert!(left.is_empty(), "left in TMPDIR: {left:?}");
+    let workers = processes_mentioning(&out.display().to_string());
+    assert!(workers.is_empty(), "workers left: {workers:?}");
+}
