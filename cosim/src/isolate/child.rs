@@ -7,6 +7,7 @@
 //! deadline (`pipe`); and its end, waited for with a deadline and forced by SIGKILL.
 
 use super::pipe::{read_some, set_nonblocking, ReadFailure};
+use super::progress::{self, Progress};
 use std::ffi::OsString;
 use std::io::{self, BufWriter, Write};
 use std::os::unix::process::{CommandExt, ExitStatusExt};
@@ -28,6 +29,8 @@ pub(super) struct WorkerProcess {
     tmpdir: Option<tempfile::TempDir>,
     /// How it ended, once known.
     status: Option<ExitStatus>,
+    /// What it is doing.
+    progress: Progress,
 }
 
 impl WorkerProcess {
@@ -38,17 +41,31 @@ impl WorkerProcess {
             .tempdir()?;
         atomic_write::list_temporary(tmpdir.path());
         let parent = std::process::id();
+        let progress = Progress::create()?;
+        let progress_fd = progress.raw_fd();
         let mut command = Command::new(program);
         command
             .args(args)
             .env("TMPDIR", tmpdir.path())
+            .env(progress::ENV, progress::FD.to_string())
             .stdin(Stdio::piped())
             .stdout(Stdio::piped())
             .stderr(Stdio::inherit())
             .process_group(0);
-        // SAFETY: prctl and getppid are async-signal-safe and touch no memory of the parent.
+        // SAFETY: dup2, prctl and getppid are async-signal-safe and touch no memory of the
+        // parent.
         unsafe {
             command.pre_exec(move || {
+                // The copy at FD is not closed on exec, unlike the original (dup2 onto
+                // itself would keep the close-on-exec flag: clear it instead).
+                let kept = if progress_fd == progress::FD {
+                    libc::fcntl(progress_fd, libc::F_SETFD, 0)
+                } else {
+                    libc::dup2(progress_fd, progress::FD)
+                };
+                if kept < 0 {
+                    return Err(io::Error::last_os_error());
+                }
                 if libc::prctl(libc::PR_SET_PDEATHSIG, libc::SIGKILL) != 0 {
                     return Err(io::Error::last_os_error());
                 }
@@ -78,6 +95,7 @@ impl WorkerProcess {
             end: 0,
             tmpdir: Some(tmpdir),
             status: None,
+            progress,
         })
     }
 
@@ -97,16 +115,23 @@ impl WorkerProcess {
         }
     }
 
-    /// Reads exactly `out.len()` bytes of answers, waiting until `deadline` at most.
+    /// What the worker is doing.
+    pub(super) fn progress(&self) -> &Progress {
+        &self.progress
+    }
+
+    /// Reads exactly `out.len()` bytes of answers, waiting at most until `timeout` after the
+    /// worker began its latest call (a wait outlasts the timeout while the worker goes on
+    /// beginning calls).
     pub(super) fn read_exact(
         &mut self,
         out: &mut [u8],
-        deadline: Option<Instant>,
+        timeout: Option<Duration>,
     ) -> Result<(), ReadFailure> {
         let mut filled = 0;
         while filled < out.len() {
             if self.start == self.end {
-                self.fill(deadline)?;
+                self.fill(timeout)?;
             }
             let n = (self.end - self.start).min(out.len() - filled);
             out[filled..filled + n].copy_from_slice(&self.buffer[self.start..self.start + n]);
@@ -116,11 +141,22 @@ impl WorkerProcess {
         Ok(())
     }
 
-    /// Reads what the worker has written into the empty buffer, waiting until `deadline`.
-    fn fill(&mut self, deadline: Option<Instant>) -> Result<(), ReadFailure> {
-        let n = read_some(&mut self.answers, &mut self.buffer, deadline)?;
-        (self.start, self.end) = (0, n);
-        Ok(())
+    /// Reads what the worker has written into the empty buffer (see
+    /// [`WorkerProcess::read_exact`] for how long it waits).
+    fn fill(&mut self, timeout: Option<Duration>) -> Result<(), ReadFailure> {
+        loop {
+            let begun = self.progress.begun();
+            let deadline = timeout.map(|t| self.progress.last_began() + t);
+            match read_some(&mut self.answers, &mut self.buffer, deadline) {
+                Ok(n) => {
+                    (self.start, self.end) = (0, n);
+                    return Ok(());
+                }
+                // The worker began another call meanwhile: that one's time starts anew.
+                Err(ReadFailure::TimedOut) if self.progress.begun() != begun => continue,
+                Err(failure) => return Err(failure),
+            }
+        }
     }
 
     /// Closes the requests pipe (the worker then ends) and waits for the worker until

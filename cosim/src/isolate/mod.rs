@@ -7,10 +7,11 @@
 //! - [`IsolatedSlave`] (`proxy`): the master's side, a `Slave` and
 //!   [`EndingSlave`](crate::master::EndingSlave) like the in-process one, so every master
 //!   algorithm runs on it unchanged. Calls without an answer are queued and sent with the
-//!   next that has one: a communication step is one round trip.
+//!   next that has one: a communication step is one write each way.
 //! - [`WorkerChannel`] (`worker`): the child's side, which serves any `EndingSlave`.
 //! - `protocol`: the messages; `child`: the worker process (its process group, its death with
-//!   the master, its `TMPDIR`); `pipe`: reads that retry briefly, then wait, until a deadline.
+//!   the master, its `TMPDIR`); `pipe`: reads that retry briefly, then wait, until a deadline;
+//!   `progress`: the call the worker is in, shared with the master.
 //!
 //! What a command adds is how its worker builds the slave (the `cosim` CLI starts its own
 //! binary as `cosim __fmu-worker COMMAND ARGS`, `cli/isolate.rs`) and what the greeting tells
@@ -29,6 +30,7 @@
 
 mod child;
 mod pipe;
+mod progress;
 mod protocol;
 mod proxy;
 mod worker;

@@ -2,11 +2,13 @@
 //! ([`super::WorkerChannel`]), all little-endian.
 //!
 //! A request is one byte and its arguments: [`SET_INPUTS`] and the n inputs as f64,
-//! [`DO_STEP`] and t, h as f64, [`GET_OUTPUTS`], [`RESTART`], [`END`]. Every request gets one
-//! answer, in order: [`OK`] (for [`GET_OUTPUTS`] followed by the m outputs as f64) or
-//! [`FAILED`], a u32 length and the message in UTF-8. The worker's first message, before any
-//! request, is its greeting: [`OK`], a u32 length and the [`Greeting`] as JSON, or [`FAILED`]
-//! and the message when the instance could not be set up.
+//! [`DO_STEP`] and t, h as f64, [`GET_OUTPUTS`], [`RESTART`], [`END`]; the requests are
+//! numbered from 1 in the order sent. [`GET_OUTPUTS`] and [`END`] are answered with [`OK`]
+//! (for [`GET_OUTPUTS`] followed by the m outputs as f64) when they succeed; the others are
+//! answered only when they fail. A failure is [`FAILED`], the request's number as u64, a u32
+//! length and the message in UTF-8. The worker's first message, before any request, is its
+//! greeting (request 0): [`OK`], a u32 length and the [`Greeting`] as JSON, or a failure when
+//! the instance could not be set up.
 
 use serde::{Deserialize, Serialize};
 use std::io::{self, Write};
@@ -23,7 +25,7 @@ pub(super) const RESTART: u8 = b'R';
 pub(super) const END: u8 = b'T';
 /// Answer: done.
 pub(super) const OK: u8 = b'K';
-/// Answer: failed; a u32 length and the message follow.
+/// Answer: failed; the request's number (u64), a u32 length and the message follow.
 pub(super) const FAILED: u8 = b'E';
 
 /// The longest message (an error, or the greeting) the master accepts: a worker whose
@@ -56,19 +58,26 @@ pub(super) fn get_f64s(bytes: &[u8], out: &mut [f64]) {
     }
 }
 
-/// Writes a [`FAILED`] answer with `message` (cut to [`MAX_MESSAGE`] bytes at a character
-/// boundary).
-pub(super) fn put_failure(out: &mut impl Write, message: &str) -> io::Result<()> {
+/// Writes a [`FAILED`] answer to request `seq` with `message` (cut to [`MAX_MESSAGE`]
+/// bytes at a character boundary).
+pub(super) fn put_failure(out: &mut impl Write, seq: u64, message: &str) -> io::Result<()> {
     let mut end = message.len().min(MAX_MESSAGE);
     while !message.is_char_boundary(end) {
         end -= 1;
     }
-    put_message(out, FAILED, &message.as_bytes()[..end])
+    out.write_all(&[FAILED])?;
+    out.write_all(&seq.to_le_bytes())?;
+    put_length_and(out, &message.as_bytes()[..end])
 }
 
-/// Writes `tag`, the length of `bytes` as u32 and `bytes`.
-pub(super) fn put_message(out: &mut impl Write, tag: u8, bytes: &[u8]) -> io::Result<()> {
-    out.write_all(&[tag])?;
+/// Writes an [`OK`] answer carrying `bytes` (the greeting).
+pub(super) fn put_ok_message(out: &mut impl Write, bytes: &[u8]) -> io::Result<()> {
+    out.write_all(&[OK])?;
+    put_length_and(out, bytes)
+}
+
+/// Writes the length of `bytes` as u32 and `bytes`.
+fn put_length_and(out: &mut impl Write, bytes: &[u8]) -> io::Result<()> {
     out.write_all(&(bytes.len() as u32).to_le_bytes())?;
     out.write_all(bytes)
 }
@@ -101,11 +110,12 @@ mod tests {
     fn a_failure_longer_than_the_limit_is_cut_at_a_character_boundary() {
         let message = "é".repeat(MAX_MESSAGE);
         let mut out = Vec::new();
-        put_failure(&mut out, &message).unwrap();
+        put_failure(&mut out, 7, &message).unwrap();
         assert_eq!(out[0], FAILED);
-        let len = u32::from_le_bytes(out[1..5].try_into().unwrap()) as usize;
+        assert_eq!(u64::from_le_bytes(out[1..9].try_into().unwrap()), 7);
+        let len = u32::from_le_bytes(out[9..13].try_into().unwrap()) as usize;
         assert_eq!(len, MAX_MESSAGE);
-        assert!(std::str::from_utf8(&out[5..]).is_ok());
-        assert_eq!(out.len(), 5 + len);
+        assert!(std::str::from_utf8(&out[13..]).is_ok());
+        assert_eq!(out.len(), 13 + len);
     }
 }

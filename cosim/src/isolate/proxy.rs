@@ -1,12 +1,12 @@
 //! [`IsolatedSlave`]: the master's side of a slave that lives in a worker process.
 //!
 //! Requests whose answer carries nothing (set inputs, step, restart) are queued and sent
-//! with the next one that returns something (get outputs, end), so a communication step costs
-//! one write of the master; the answers come back in order, each sent by the worker as soon
-//! as its call has returned, and a failure of a queued call is returned by the call that
-//! waits, naming the call that failed (`fmi2DoStep (t = 0.05)`). Each answer is waited for
-//! at most [`Isolation::call_timeout`] after the one before it arrived, i.e. as long as the
-//! worker took for that call.
+//! with the next one that returns something (get outputs, end), and the worker answers only
+//! those and the calls that fail (with the call's sequence number), so a communication step
+//! costs one write each way; a failure of a queued call is returned by the call that waits.
+//! Which call a crash or a hang is in, and since when, the master reads from the worker's
+//! shared [`Progress`](super::progress::Progress); a call is allowed
+//! [`Isolation::call_timeout`] from the moment the worker began it.
 
 use super::child::{describe, WorkerProcess};
 use super::pipe::ReadFailure;
@@ -112,6 +112,11 @@ impl Call {
             Call::End => "fmi2Terminate".into(),
         }
     }
+
+    /// Whether the worker answers the call when it succeeds.
+    fn answered(self) -> bool {
+        matches!(self, Call::SetUp | Call::GetOutputs | Call::End)
+    }
 }
 
 /// A [`Slave`] whose FMU instance lives in a worker process ([`super::WorkerChannel`]).
@@ -121,7 +126,9 @@ pub struct IsolatedSlave {
     timeout: Option<Duration>,
     n_inputs: usize,
     n_outputs: usize,
-    pending: VecDeque<Call>,
+    /// The calls sent and not settled, with their sequence numbers (the set-up is 0).
+    pending: VecDeque<(u64, Call)>,
+    next: u64,
     request: Vec<u8>,
     answer: Vec<u8>,
     /// Why the worker is gone, once it is.
@@ -150,18 +157,15 @@ impl IsolatedSlave {
             timeout: isolation.call_timeout,
             n_inputs: 0,
             n_outputs: 0,
-            pending: VecDeque::from([Call::SetUp]),
+            pending: VecDeque::from([(0, Call::SetUp)]),
+            next: 1,
             request: Vec::new(),
             answer: Vec::new(),
             gone: None,
         };
         slave.settle(None)?;
-        let greeting: Greeting<T> =
-            serde_json::from_slice(&slave.answer).map_err(|e| IsolateError::Protocol {
-                fmu: slave.fmu.clone(),
-                call: Call::SetUp.name(),
-                what: format!("greeting: {e}"),
-            })?;
+        let greeting: Greeting<T> = serde_json::from_slice(&slave.answer)
+            .map_err(|e| slave.broken(format!("greeting: {e}")))?;
         slave.n_inputs = greeting.n_inputs;
         slave.n_outputs = greeting.n_outputs;
         Ok((slave, greeting.command))
@@ -173,10 +177,11 @@ impl IsolatedSlave {
         self.request.clear();
         self.request.push(tag);
         protocol::put_f64s(&mut self.request, args);
+        self.pending.push_back((self.next, call));
+        self.next += 1;
         if self.process.send(&self.request).is_err() {
-            return Err(self.died(call));
+            return Err(self.died());
         }
-        self.pending.push_back(call);
         Ok(())
     }
 
@@ -190,74 +195,84 @@ impl IsolatedSlave {
         }
     }
 
-    /// Sends the queue and reads every pending answer, the outputs of a
-    /// [`Call::GetOutputs`] into `outputs` and a greeting's or failure's message into
+    /// Sends the queue and reads the answers until every pending call is settled: the
+    /// outputs of a [`Call::GetOutputs`] go into `outputs`, a greeting's message into
     /// `self.answer`; returns the first failure.
     fn settle(&mut self, mut outputs: Option<&mut [f64]>) -> Result<(), IsolateError> {
         if self.process.flush().is_err() {
-            let call = self.pending.front().copied().unwrap_or(Call::End);
-            return Err(self.died(call));
+            return Err(self.died());
         }
         let mut first_failure = None;
-        while let Some(call) = self.pending.pop_front() {
-            let deadline = self.timeout.map(|t| Instant::now() + t);
+        while self.pending.iter().any(|(_, call)| call.answered()) {
             let mut tag = [0u8; 1];
-            self.read(call, &mut tag, deadline)?;
-            match (tag[0], call) {
-                (protocol::OK, Call::GetOutputs) => {
-                    let n = self.n_outputs;
-                    let mut bytes = std::mem::take(&mut self.answer);
-                    bytes.resize(8 * n, 0);
-                    let read = self.read(call, &mut bytes, deadline);
-                    if let (Ok(()), Some(y)) = (&read, outputs.take()) {
-                        protocol::get_f64s(&bytes, y);
+            self.read(&mut tag)?;
+            match tag[0] {
+                protocol::OK => {
+                    // The calls before the first answered one succeeded silently.
+                    while let Some((_, call)) = self.pending.pop_front() {
+                        if !call.answered() {
+                            continue;
+                        }
+                        match call {
+                            Call::GetOutputs => {
+                                let mut bytes = std::mem::take(&mut self.answer);
+                                bytes.resize(8 * self.n_outputs, 0);
+                                let read = self.read(&mut bytes);
+                                if let (Ok(()), Some(y)) = (&read, outputs.take()) {
+                                    protocol::get_f64s(&bytes, y);
+                                }
+                                self.answer = bytes;
+                                read?;
+                            }
+                            Call::SetUp => self.read_message()?,
+                            _ => {}
+                        }
+                        break;
                     }
-                    self.answer = bytes;
-                    read?;
                 }
-                (protocol::OK, Call::SetUp) => self.read_message(call, deadline)?,
-                (protocol::OK, _) => {}
-                (protocol::FAILED, _) => {
-                    self.read_message(call, deadline)?;
+                protocol::FAILED => {
+                    let mut seq = [0u8; 8];
+                    self.read(&mut seq)?;
+                    let seq = u64::from_le_bytes(seq);
+                    self.read_message()?;
+                    if !self.pending.iter().any(|&(s, _)| s == seq) {
+                        return Err(self.broken(format!("a failure of call {seq}, not pending")));
+                    }
+                    // The calls before it succeeded silently; it is settled.
+                    while self.pending.pop_front().is_some_and(|(s, _)| s != seq) {}
                     let message = String::from_utf8_lossy(&self.answer).into_owned();
                     first_failure.get_or_insert(IsolateError::Failed(message));
                 }
-                (other, _) => return Err(self.broken(call, format!("unknown answer byte {other}"))),
+                other => return Err(self.broken(format!("unknown answer byte {other}"))),
             }
         }
+        self.pending.clear();
         first_failure.map_or(Ok(()), Err)
     }
 
     /// Reads a u32 length and that many bytes into `self.answer`.
-    fn read_message(&mut self, call: Call, deadline: Option<Instant>) -> Result<(), IsolateError> {
+    fn read_message(&mut self) -> Result<(), IsolateError> {
         let mut len = [0u8; 4];
-        self.read(call, &mut len, deadline)?;
+        self.read(&mut len)?;
         let len = u32::from_le_bytes(len) as usize;
         if len > protocol::MAX_MESSAGE {
-            return Err(self.broken(
-                call,
-                format!("a message of {len} bytes, more than the limit"),
-            ));
+            return Err(self.broken(format!("a message of {len} bytes, more than the limit")));
         }
         let mut bytes = std::mem::take(&mut self.answer);
         bytes.resize(len, 0);
-        let read = self.read(call, &mut bytes, deadline);
+        let read = self.read(&mut bytes);
         self.answer = bytes;
         read
     }
 
-    /// Reads answer bytes of `call`; a worker that ended or timed out is an error naming
-    /// the call.
-    fn read(
-        &mut self,
-        call: Call,
-        out: &mut [u8],
-        deadline: Option<Instant>,
-    ) -> Result<(), IsolateError> {
-        match self.process.read_exact(out, deadline) {
+    /// Reads answer bytes; a worker that ended or timed out is an error naming the call in
+    /// progress.
+    fn read(&mut self, out: &mut [u8]) -> Result<(), IsolateError> {
+        match self.process.read_exact(out, self.timeout) {
             Ok(()) => Ok(()),
-            Err(ReadFailure::Closed) => Err(self.died(call)),
+            Err(ReadFailure::Closed) => Err(self.died()),
             Err(ReadFailure::TimedOut) => {
+                let call = self.in_progress();
                 self.process.kill();
                 let error = IsolateError::TimedOut {
                     fmu: self.fmu.clone(),
@@ -265,26 +280,40 @@ impl IsolatedSlave {
                     seconds: self.timeout.unwrap_or_default(),
                 };
                 self.gone = Some(error.to_string());
+                self.pending.clear();
                 Err(error)
             }
         }
     }
 
-    /// Kills a worker that broke the protocol answering `call` (`what`), and returns the
-    /// error.
-    fn broken(&mut self, call: Call, what: String) -> IsolateError {
+    /// The call the worker is in: the last it began, if it is pending, else the first
+    /// pending one.
+    fn in_progress(&self) -> Call {
+        let begun = self.process.progress().begun();
+        let last = begun.checked_sub(1);
+        self.pending
+            .iter()
+            .find(|&&(seq, _)| Some(seq) == last)
+            .or(self.pending.front())
+            .map_or(Call::End, |&(_, call)| call)
+    }
+
+    /// Kills a worker that broke the protocol (`what`), and returns the error.
+    fn broken(&mut self, what: String) -> IsolateError {
         let error = IsolateError::Protocol {
             fmu: self.fmu.clone(),
-            call: call.name(),
+            call: self.in_progress().name(),
             what,
         };
         self.gone = Some(error.to_string());
         self.process.kill();
+        self.pending.clear();
         error
     }
 
-    /// The error of a worker that ended during `call`, with how it ended.
-    fn died(&mut self, call: Call) -> IsolateError {
+    /// The error of a worker that ended during the call in progress, with how it ended.
+    fn died(&mut self) -> IsolateError {
+        let call = self.in_progress();
         let deadline = self.timeout.map(|t| Instant::now() + t);
         let how = match self.process.close(deadline) {
             Ok((status, false)) => describe(status),

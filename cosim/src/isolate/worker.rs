@@ -2,9 +2,10 @@
 //! protocol before any FMU code is loaded, and points file descriptor 1 at stderr and 0 at
 //! `/dev/null`, so that an FMU that prints (or reads) cannot corrupt the exchange; then it
 //! greets the master and serves its requests on a [`EndingSlave`] until the master closes
-//! the pipe.
+//! the pipe, telling the master through the shared progress which call it is in.
 
 use super::pipe::{set_nonblocking, RetryingReader};
+use super::progress::Progress;
 use super::protocol::{self, Greeting};
 use crate::master::EndingSlave;
 use serde::Serialize;
@@ -16,12 +17,16 @@ use std::os::fd::{AsRawFd, FromRawFd, OwnedFd};
 pub struct WorkerChannel {
     requests: BufReader<RetryingReader<File>>,
     answers: BufWriter<File>,
+    /// What this worker is doing, shared with the master (none when run by hand).
+    progress: Option<Progress>,
 }
 
 impl WorkerChannel {
     /// Takes stdin and stdout of this process for the protocol (see the module docs). Call
     /// it first, before opening the FMU.
     pub fn take_stdio() -> io::Result<Self> {
+        // First, before any descriptor is opened: the mapping at progress::FD.
+        let progress = Progress::inherited()?;
         let requests = duplicate(0)?;
         let answers = duplicate(1)?;
         let null = File::open("/dev/null")?;
@@ -32,7 +37,12 @@ impl WorkerChannel {
             }
         }
         set_nonblocking(&requests)?;
+        // The set-up is call 0.
+        if let Some(progress) = &progress {
+            progress.begin();
+        }
         Ok(Self {
+            progress,
             requests: BufReader::new(RetryingReader(File::from(requests))),
             answers: BufWriter::new(File::from(answers)),
         })
@@ -41,7 +51,7 @@ impl WorkerChannel {
     /// Tells the master that the slave could not be set up, with `message` (it reports it
     /// as its own error).
     pub fn refuse(mut self, message: &str) -> io::Result<()> {
-        protocol::put_failure(&mut self.answers, message)?;
+        protocol::put_failure(&mut self.answers, 0, message)?;
         self.answers.flush()
     }
 
@@ -60,27 +70,34 @@ impl WorkerChannel {
             command,
         };
         let json = serde_json::to_vec(&greeting)?;
-        protocol::put_message(&mut self.answers, protocol::OK, &json)?;
+        protocol::put_ok_message(&mut self.answers, &json)?;
         self.answers.flush()?;
         let mut values = vec![0.0; n_in.max(n_out).max(2)];
         let mut bytes = vec![0u8; 8 * values.len()];
+        let mut seq = 0u64;
         loop {
-            // Each answer goes out before the next call starts, so that the master knows
-            // which call a crash or a hang happened in, and times each call on its own.
-            self.answers.flush()?;
+            // The answers go out when no request is waiting, i.e. when the master waits.
+            if self.requests.buffer().is_empty() {
+                self.answers.flush()?;
+            }
             let mut tag = [0u8; 1];
             if self.requests.read(&mut tag)? == 0 {
                 return Ok(());
             }
+            seq += 1;
+            // Read before the call begins, so that the master's view of it is the call's.
+            let arguments = match tag[0] {
+                protocol::SET_INPUTS => n_in,
+                protocol::DO_STEP => 2,
+                _ => 0,
+            };
+            self.read_f64s(&mut bytes, &mut values[..arguments])?;
+            if let Some(progress) = &self.progress {
+                progress.begin();
+            }
             let result = match tag[0] {
-                protocol::SET_INPUTS => {
-                    self.read_f64s(&mut bytes, &mut values[..n_in])?;
-                    slave.set_inputs(&values[..n_in])
-                }
-                protocol::DO_STEP => {
-                    self.read_f64s(&mut bytes, &mut values[..2])?;
-                    slave.do_step(values[0], values[1])
-                }
+                protocol::SET_INPUTS => slave.set_inputs(&values[..n_in]),
+                protocol::DO_STEP => slave.do_step(values[0], values[1]),
                 protocol::GET_OUTPUTS => {
                     values[..n_out].fill(f64::NAN);
                     slave.get_outputs(&mut values[..n_out])
@@ -89,16 +106,17 @@ impl WorkerChannel {
                 protocol::END => slave.end(),
                 other => Err(format!("unknown request byte {other}").into()),
             };
-            match result {
-                Ok(()) => {
-                    self.answers.write_all(&[protocol::OK])?;
-                    if tag[0] == protocol::GET_OUTPUTS {
-                        bytes.clear();
-                        protocol::put_f64s(&mut bytes, &values[..n_out]);
-                        self.answers.write_all(&bytes)?;
-                    }
+            match (result, tag[0]) {
+                (Ok(()), protocol::GET_OUTPUTS) => {
+                    bytes.clear();
+                    bytes.push(protocol::OK);
+                    protocol::put_f64s(&mut bytes, &values[..n_out]);
+                    self.answers.write_all(&bytes)?;
                 }
-                Err(e) => protocol::put_failure(&mut self.answers, &chain(&*e))?,
+                (Ok(()), protocol::END) => self.answers.write_all(&[protocol::OK])?,
+                // The other calls are answered only when they fail.
+                (Ok(()), _) => {}
+                (Err(e), _) => protocol::put_failure(&mut self.answers, seq, &chain(&*e))?,
             }
         }
     }
