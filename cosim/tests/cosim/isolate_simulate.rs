@@ -130,3 +130,45 @@ fn the_call_timeout_needs_isolate() {
     assert_eq!(status, Some(2), "{stderr}");
     assert!(stderr.contains("--isolate"), "{stderr}");
 }
+
+#[test]
+fn an_fmu_error_through_the_worker_reads_as_in_process() {
+    // mode=discard: fmi2DoStep returns fmi2Discard for the step past t = 0.5, a failure the
+    // worker sends back (numbered) while the master has already queued the next read.
+    let dir = tempfile::tempdir().unwrap();
+    let fmu = stub_fmu_with(dir.path(), "Stub.fmu", &stub_description(), stub_library());
+    let run = |out: &str, extra: &[&str]| {
+        let output = Command::new(env!("CARGO_BIN_EXE_cosim"))
+            .arg("simulate")
+            .arg(&fmu)
+            .args(["--param", "mode=discard", "--stop", "1", "--step", "0.1"])
+            .args(["--out", out])
+            .args(extra)
+            .current_dir(dir.path())
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&output.stderr).into_owned();
+        assert_eq!(output.status.code(), Some(1), "{stderr}");
+        stderr
+    };
+    let in_process = run("in.csv", &[]);
+    let isolated = run("iso.csv", &["--isolate"]);
+    let reason = |stderr: &str| {
+        let at = stderr
+            .find("fmi2DoStep returned fmi2Discard")
+            .unwrap_or_else(|| panic!("{stderr}"));
+        stderr[at..].trim_end().to_owned()
+    };
+    assert_eq!(reason(&isolated), reason(&in_process));
+    assert!(
+        reason(&isolated).contains("rejected (limit 0.5)"),
+        "{isolated}"
+    );
+    let read = |name: &str| std::fs::read_to_string(dir.path().join(name)).unwrap();
+    assert_eq!(read("iso.csv.partial"), read("in.csv.partial"));
+    assert_eq!(
+        read("iso.csv.partial").lines().count(),
+        7,
+        "header and t = 0 … 0.5"
+    );
+}
