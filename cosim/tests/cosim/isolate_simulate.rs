@@ -172,3 +172,23 @@ fn an_fmu_error_through_the_worker_reads_as_in_process() {
         "header and t = 0 … 0.5"
     );
 }
+
+#[test]
+fn an_abort_in_free_instance_after_a_complete_isolated_run_keeps_the_results() {
+    let dir = tempfile::tempdir().unwrap();
+    let library = compile_stub(&["-DSTUB_FREE_ABORT"]);
+    let fmu = stub_fmu_with(dir.path(), "Abort.fmu", &stub_description(), &library);
+    let (status, stderr) = simulate(&fmu, dir.path(), "out.csv", &["--isolate"]);
+    // In process the abort is cosim's own end (H11); isolated it is a reported error.
+    assert_eq!(status, Some(1), "{stderr}");
+    assert!(
+        stderr.contains("the simulation completed and its results are in out.csv")
+            && stderr.contains("Abort.fmu died in fmi2FreeInstance (after fmi2Terminate)")
+            && stderr.contains("killed by signal 6 (SIGABRT)"),
+        "{stderr}"
+    );
+    let out = std::fs::read_to_string(dir.path().join("out.csv")).unwrap();
+    assert_eq!(out.lines().count(), 12, "header and t = 0 … 0.1: {out}");
+    let left: Vec<_> = std::fs::read_dir(dir.path().join("tmp")).unwrap().collect();
+    assert!(left.is_empty(), "left in TMPDIR: {left:?}");
+}
