@@ -322,9 +322,10 @@ fn ensure_venv(root: &Path) -> Result<PathBuf> {
             .args(["--disable-pip-version-check", "--only-binary=:all:", "-r"])
             .arg(&req_path),
     )?;
-    util::run(
-        Command::new(&python).args(["-c", "import fmpy, pythonfmu, pytest, numpy, scipy, ecospy"]),
-    )
+    util::run(Command::new(&python).args([
+        "-c",
+        "import fmpy, pythonfmu, pytest, numpy, scipy, ecospy, fmu_manipulation_toolbox",
+    ]))
     .context("the venv was built but its packages do not import")?;
     util::write_atomic(&venv.join(STAMP), requirements.as_bytes())?;
     eprintln!(
