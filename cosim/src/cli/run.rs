@@ -8,7 +8,7 @@ use anyhow::Context;
 use clap::Args;
 use cosim::master::InputTable;
 use cosim::system::{self, Algorithm, RunOptions};
-use results::{write_result_csv, ColumnKind, RealFormat};
+use results::{write_result_csv, RealFormat};
 use std::path::PathBuf;
 
 /// Arguments of `cosim run`.
@@ -83,12 +83,11 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     for warning in &result.warnings {
         eprintln!("warning: {warning}");
     }
-    let kinds = vec![ColumnKind::Real; result.names.len()];
     write_output(args.out.as_deref(), |out| {
         write_result_csv(
             out,
             &result.names,
-            &kinds,
+            &result.kinds,
             &result.rows,
             RealFormat::from_digits(args.digits),
         )

@@ -29,7 +29,7 @@ pub use laws::{law_params, set_law_param, LawError, LawFactory, LawSpec, Laws, L
 pub use mixed_refs::MixedRefs;
 pub use noise::MeasurementNoise;
 pub use non_finite::{first_non_finite, NonFinite};
-pub use recording::{recorded_outputs, recorded_variables, Recorded};
+pub use recording::{column_kind, recorded_outputs, recorded_variables, Recorded};
 pub use sensitivity::{Difference, FiniteDifference, Linearisation, SensitivityModel};
 pub use simulate::{simulate, simulate_with, SimulationSpec, MAX_STEPS};
 pub use slave::{Slave, SlaveError};

@@ -52,9 +52,10 @@ fn default_selection(md: &ModelDescription) -> Vec<&ScalarVariable> {
     md.model_variables.iter().take(FALLBACK_VARIABLES).collect()
 }
 
-/// The column kind of a variable, or `None` for a String.
-fn column_kind(variable: &ScalarVariable) -> Option<ColumnKind> {
-    match ValueType::of(variable.kind()) {
+/// How a value of base type `value_type` is written in a result column, as FMPy writes it
+/// (an Enumeration is an Integer), or `None` for a String, which FMPy does not record.
+pub fn column_kind(value_type: ValueType) -> Option<ColumnKind> {
+    match value_type {
         ValueType::Real => Some(ColumnKind::Real),
         ValueType::Integer => Some(ColumnKind::Integer),
         ValueType::Boolean => Some(ColumnKind::Boolean),
@@ -99,7 +100,7 @@ fn in_column_order(md: &ModelDescription, chosen: &[&ScalarVariable]) -> Vec<Rec
         if !chosen.contains(&(variable as *const _)) {
             continue;
         }
-        match column_kind(variable) {
+        match column_kind(ValueType::of(variable.kind())) {
             _ if variable.name == "time" => log::warn!(
                 "variable 'time' is not recorded: the time column has that name (as in FMPy)"
             ),

@@ -3,8 +3,9 @@
 //! components, so that [`crate::master::simulate()`] runs it on the same communication grid,
 //! with the same input CSV, as a single FMU.
 
-use crate::master::{Slave, SlaveError};
+use crate::master::{column_kind, Slave, SlaveError};
 use fmi_import::{Fmu, ImportError, Instance, Value, ValueType, VariableRefs};
+use results::ColumnKind;
 
 use super::error::SystemError;
 use super::plan::{Algorithm, Node, SystemPlan};
@@ -21,8 +22,9 @@ pub struct SystemSlave {
     external_refs: Vec<Vec<VariableRefs>>,
     /// The outputs' values as last read.
     values: Vec<Value>,
-    /// Indices of the outputs in [`Slave::get_outputs`] (all but Strings).
-    recorded: Vec<usize>,
+    /// Indices of the outputs in [`Slave::get_outputs`] (all but Strings), with the kind of
+    /// their result column.
+    recorded: Vec<(usize, ColumnKind)>,
     /// Whether the outputs (and for Gauss-Seidel the inputs) are up to date at `time`.
     evaluated: bool,
     time: f64,
@@ -86,7 +88,7 @@ impl SystemSlave {
             })
             .collect::<Result<Vec<_>, _>>()?;
         let recorded = (0..plan.outputs.len())
-            .filter(|&o| plan.outputs[o].value_type != ValueType::String)
+            .filter_map(|o| Some((o, column_kind(plan.outputs[o].value_type)?)))
             .collect();
         let mut slave = Self {
             values: vec![Value::Real(f64::NAN); plan.outputs.len()],
@@ -135,8 +137,14 @@ impl SystemSlave {
     pub fn output_names(&self) -> Vec<String> {
         self.recorded
             .iter()
-            .map(|&o| self.plan.output_name(o))
+            .map(|&(o, _)| self.plan.output_name(o))
             .collect()
+    }
+
+    /// How each value [`Slave::get_outputs`] fills is written in a result file (Integers and
+    /// Enumerations as whole numbers, Booleans as `True`/`False`, as FMPy writes them).
+    pub fn output_kinds(&self) -> Vec<ColumnKind> {
+        self.recorded.iter().map(|&(_, kind)| kind).collect()
     }
 
     /// `fmi2Terminate` on every instance.
@@ -306,7 +314,7 @@ impl Slave for SystemSlave {
 
     fn get_outputs(&mut self, y: &mut [f64]) -> Result<(), SlaveError> {
         self.evaluate()?;
-        for (slot, &o) in y.iter_mut().zip(&self.recorded) {
+        for (slot, &(o, _)) in y.iter_mut().zip(&self.recorded) {
             *slot = match &self.values[o] {
                 Value::Real(v) => *v,
                 Value::Integer(v) => f64::from(*v),

@@ -3,8 +3,9 @@
 use std::collections::HashMap;
 use std::path::Path;
 
-use crate::master::{simulate, InputTable, SimulationSpec};
+use crate::master::{column_kind, simulate, InputTable, SimulationSpec};
 use fmi_import::Fmu;
+use results::ColumnKind;
 use ssp;
 
 use super::error::SystemError;
@@ -49,6 +50,9 @@ pub struct SystemRun {
     /// Column names: `time`, then `component.variable` for every output of every component
     /// (String outputs excepted).
     pub names: Vec<String>,
+    /// How each column is written (the time a Real; an Integer or Enumeration output a whole
+    /// number, a Boolean `True`/`False`, as FMPy writes them).
+    pub kinds: Vec<ColumnKind>,
     /// One row per communication point, the time first.
     pub rows: Vec<Vec<f64>>,
     /// What was read or accepted but not applied, one message each.
@@ -124,7 +128,7 @@ pub fn run(path: impl AsRef<Path>, options: &RunOptions) -> Result<SystemRun, Sy
     let mut warnings = ssp.warnings.clone();
     warnings.extend(plan.warnings.iter().cloned());
     for o in 0..plan.outputs.len() {
-        if plan.outputs[o].value_type == fmi_import::ValueType::String {
+        if column_kind(plan.outputs[o].value_type).is_none() {
             warnings.push(format!(
                 "output {} is a String and is not recorded",
                 plan.output_name(o)
@@ -137,8 +141,12 @@ pub fn run(path: impl AsRef<Path>, options: &RunOptions) -> Result<SystemRun, Sy
     let names = std::iter::once("time".to_owned())
         .chain(slave.output_names())
         .collect();
+    let kinds = std::iter::once(ColumnKind::Real)
+        .chain(slave.output_kinds())
+        .collect();
     Ok(SystemRun {
         names,
+        kinds,
         rows,
         warnings,
         start,

@@ -25,4 +25,5 @@ mod sweep_slurm;
 mod system_checks;
 mod system_cli;
 mod system_fixtures;
+mod system_mixed_outputs;
 mod system_twolinkarm;
