@@ -2,16 +2,18 @@
 tests/requirements.txt): its checker (`fmutool -check`: the FMI 2.0 XSD and the semantic
 rules of FMI 2.0 §2.2.7/§2.2.8) passes both, and a container of the two FMUs built by
 `fmucontainer` (its own C master, `container.so`, shipped in the wheel) run by FMPy gives the
-closed loop `cosim run --algorithm jacobi` gives on the same system.
+closed loop `cosim run` gives on the same system.
 
-The container steps its FMUs from the values the links carried after the previous step (it
-says "PARALLEL mode"), as cosim's Jacobi does. At t0 it passes the plant's initial q, dq to
-the controller before the controller's first output; cosim's Jacobi takes the controller's
-inputs as initialized, so the system binds them to the plant's start state (q = (-1, 1),
-dq = 0, the FMU's defaults), as examples/ilc_system.ssd does. Then every step has the same
-inputs, and the two agree to rounding (measured: 2e-16 rad in q, 9e-16 rad/s in dq, 5e-14
-N·m in tau of up to 110 N·m over 100 steps): the container keeps its own time, so the
-controller's q_d(t) sees other last bits of t.
+By default the container steps its FMUs from the values the links carried after the previous
+step (it says "PARALLEL mode"), as cosim's Jacobi does; with `"sequential": true` it steps them
+in list order (the plant, then the controller with the plant's new q), as cosim's Gauss-Seidel
+resolves this loop. At t0 it passes the plant's initial q, dq to the controller before the
+controller's first output; cosim's Jacobi takes the controller's inputs as initialized, so the
+system binds them to the plant's start state (q = (-1, 1), dq = 0, the FMU's defaults), as
+examples/ilc_system.ssd does. Then every step has the same inputs, and the two agree to
+rounding (measured, both modes: at most 2.2e-16 rad in q, 8.9e-16 rad/s in dq, 8.5e-14 N·m in tau of
+up to 110 N·m over 100 steps): the container keeps its own time, so the controller's q_d(t)
+sees other last bits of t.
 """
 
 import csv
@@ -107,11 +109,12 @@ def loop_ssd():
 """
 
 
-def container_json(step):
-    """The same loop as an fmucontainer description: links only, the six signals exposed."""
+def container_json(step, sequential):
+    """The same loop as an fmucontainer description: links only, the six signals exposed, the
+    plant first."""
     plant, controller = "TwoLinkArm.fmu", "IlcController.fmu"
     return {
-        "name": "loop.fmu", "step_size": step,
+        "name": "loop.fmu", "step_size": step, "sequential": sequential,
         "auto_link": False, "auto_input": False, "auto_output": False,
         "fmu": [plant, controller],
         "link": [[plant, n, controller, n] for n in PLANT_OUT]
@@ -120,13 +123,14 @@ def container_json(step):
     }
 
 
-def test_a_container_of_both_fmus_runs_the_loop_cosim_runs(tmp_path):
+@pytest.mark.parametrize("sequential, algorithm", [(False, "jacobi"), (True, "gauss-seidel")])
+def test_a_container_of_both_fmus_runs_the_loop_cosim_runs(tmp_path, sequential, algorithm):
     import json
 
     plant, controller = artifact("ILCOSIM_FMU"), artifact("ILCOSIM_CONTROLLER_FMU")
     (tmp_path / "TwoLinkArm.fmu").write_bytes(plant.read_bytes())
     (tmp_path / "IlcController.fmu").write_bytes(controller.read_bytes())
-    (tmp_path / "loop.json").write_text(json.dumps(container_json(H)))
+    (tmp_path / "loop.json").write_text(json.dumps(container_json(H, sequential)))
     built = subprocess.run([str(BIN / "fmucontainer"), "-container", "loop.json",
                             "-fmu-directory", str(tmp_path)],
                            capture_output=True, text=True, cwd=tmp_path)
@@ -141,7 +145,7 @@ def test_a_container_of_both_fmus_runs_the_loop_cosim_runs(tmp_path):
         z.write(controller, "resources/IlcController.fmu")
     out = tmp_path / "cosim.csv"
     run = subprocess.run([str(artifact("ILCOSIM_COSIM")), "run", str(system), "--stop", str(STOP),
-                          "--step", str(H), "--algorithm", "jacobi", "--out", str(out)],
+                          "--step", str(H), "--algorithm", algorithm, "--out", str(out)],
                          capture_output=True, text=True)
     assert run.returncode == 0, run.stderr
     with open(out, newline="") as f:
