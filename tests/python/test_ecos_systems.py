@@ -1,7 +1,8 @@
 """The example systems in ecos (`ecospy` 0.7.2, pinned in tests/requirements.txt), in the
 forms of examples/two_arms/ecos.ssd and examples/ilc_system_ecos.ssd, against `cosim run` on
-the same .ssp archive. docs/interoperability.md says why the examples themselves do not run
-in ecos; the last test checks that they still fail as documented.
+the same .ssp archive, and driven_arm's torques given to ecos through its API against `cosim
+run --input`. docs/interoperability.md says why the examples themselves do not run in ecos;
+one test checks that they still fail as documented.
 
 ecos's master (read in its source, simulation.cpp and fixed_step_algorithm.cpp, and checked
 here): at initialization it passes every connection's value, outputs to inputs, as often as
@@ -147,3 +148,44 @@ def test_ecos_still_refuses_the_examples_as_documented(tmp_path, example, files,
     with pytest.raises(Exception, match=message):
         with ecospy.EcosSimulation(ssp_path=archive, step_size=H):
             pass
+
+
+def test_driven_arm_through_the_ecos_api_equals_cosim_run_with_the_csv(tmp_path):
+    """ecos cannot read driven_arm.ssd's connections from the system's inputs (above), so the
+    torques of driven_arm.csv are given through its API instead: before the step from t_k,
+    tau = the CSV interpolated linearly at t_k = k h, as `cosim run --input` sets the system
+    inputs. The arm then moves as cosim moves it over 1 s (the ramp at 0.5-0.6 s included)."""
+    steps = 1000
+    table = np.genfromtxt(EXAMPLES / "driven_arm.csv", delimiter=",", names=True)
+    archive = pack(tmp_path, "driven.ssp", (EXAMPLES / "driven_arm.ssd").read_text(),
+                   {"resources/TwoLinkArm.fmu": artifact("ILCOSIM_FMU")})
+    out = tmp_path / "cosim.csv"
+    run = subprocess.run([str(artifact("ILCOSIM_COSIM")), "run", archive, "--input",
+                          str(EXAMPLES / "driven_arm.csv"), "--step", repr(H), "--out", str(out)],
+                         capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    with open(out, newline="") as f:
+        rows = list(csv.reader(f))
+    header, ours = rows[0], np.array(rows[1:], dtype=np.float64)
+    motion = [f"arm.{n}" for n in ("q1", "q2", "dq1", "dq2")]
+
+    structure = ecospy.EcosSimulationStructure()
+    structure.add_model("arm", str(artifact("ILCOSIM_FMU")))
+    theirs = []
+    with ecospy.EcosSimulation(structure=structure, step_size=H) as sim:
+        sim.init()
+        for k in range(steps + 1):
+            if k:
+                sim.step()
+            theirs.append([sim.get_time()] + [sim.get_real(c.replace(".", "::")) for c in motion])
+            for name, column in (("tau1", "shoulder"), ("tau2", "elbow")):
+                sim.set_real(f"arm::{name}", float(np.interp(k * H, table["time"], table[column])))
+        sim.terminate()
+    theirs = np.array(theirs)
+    assert theirs.shape == (steps + 1, 5) and ours.shape[0] == steps + 1
+    np.testing.assert_allclose(theirs[:, 0], ours[:, 0], rtol=0, atol=1e-12)
+    for j, name in enumerate(motion, start=1):
+        np.testing.assert_allclose(theirs[:, j], ours[:, header.index(name)], rtol=0, atol=1e-12,
+                                   err_msg=name)
+    # The ramp moves the arm: it leaves its start (held against gravity until 0.5 s).
+    assert np.ptp(ours[:, header.index("arm.q1")]) > 1e-2
