@@ -2,8 +2,10 @@
 //!
 //! - Debian packages through `apt-get` when missing: `libclang-dev` (bindgen in `fmi-sys`),
 //!   `fonts-dejavu-core` (the font the plots render with, [`FONT_PATH`]), `python3-venv`,
-//!   `libtbb12` (the ecos engine of the tests), and `slurm-wlm` with `munge` (the local Slurm
-//!   cluster of the `slurm` test stage, `scripts/slurm/start-local-cluster.sh`).
+//!   `libtbb12` (the ecos engine of the tests), `pkg-config` and `libzstd-dev` (the test
+//!   build links the system's zstd, see [`crate::test_build::cargo`]), and `slurm-wlm` with
+//!   `munge` (the local Slurm cluster of the `slurm` test stage,
+//!   `scripts/slurm/start-local-cluster.sh`).
 //! - A Python venv at `.venv/` with the exact versions pinned in [`REQUIREMENTS`]. It is
 //!   rebuilt from scratch only when that file differs from the copy stored in the venv.
 //!
@@ -65,7 +67,7 @@ struct SystemNeed {
     scope: Scope,
 }
 
-const SYSTEM_NEEDS: [SystemNeed; 6] = [
+const SYSTEM_NEEDS: [SystemNeed; 8] = [
     SystemNeed {
         package: "libclang-dev",
         why: "bindgen in the fmi-sys build script loads libclang",
@@ -88,6 +90,21 @@ const SYSTEM_NEEDS: [SystemNeed; 6] = [
         package: "libtbb12",
         why: "the ecos co-simulation engine (ecospy) of the FMPy tests links libtbb.so.12",
         present: tbb_present,
+        scope: Scope::Tests,
+    },
+    SystemNeed {
+        package: "pkg-config",
+        why: "the test build links the system's libzstd (rust-fmi's zip), found by pkg-config",
+        present: || programs_present(&["pkg-config"]),
+        scope: Scope::Tests,
+    },
+    SystemNeed {
+        package: "libzstd-dev",
+        why: "the test build links it instead of compiling zstd's C sources (ZSTD_SYS_USE_PKG_CONFIG)",
+        present: || {
+            Path::new("/usr/lib/x86_64-linux-gnu/libzstd.a").is_file()
+                && Path::new("/usr/include/zstd.h").is_file()
+        },
         scope: Scope::Tests,
     },
     SystemNeed {

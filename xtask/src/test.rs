@@ -68,15 +68,18 @@ const STAGES: [Stage; 7] = [
         util::run(&mut ws.cargo(["fmt", "--all", "--", "--check"]))
     }),
     ("clippy", |ws, _| {
-        util::run(&mut ws.cargo([
-            "clippy",
-            "--workspace",
-            "--all-targets",
-            "--release",
-            "--",
-            "-D",
-            "warnings",
-        ]))
+        util::run(&mut test_build::cargo(
+            ws,
+            [
+                "clippy",
+                "--workspace",
+                "--all-targets",
+                "--release",
+                "--",
+                "-D",
+                "warnings",
+            ],
+        ))
     }),
     ("build", |ws, env| {
         let built = test_build::build(ws)?;
@@ -91,7 +94,7 @@ const STAGES: [Stage; 7] = [
         Ok(())
     }),
     ("cargo test", |ws, env| {
-        let mut cmd = ws.cargo(["test"]);
+        let mut cmd = test_build::cargo(ws, ["test"]);
         cmd.args(test_build::SCOPE);
         env.apply(&mut cmd);
         util::run(&mut cmd)?;
@@ -99,7 +102,7 @@ const STAGES: [Stage; 7] = [
     }),
     ("slurm", |ws, env| {
         // The build stage's scope resolves the same features, so nothing is rebuilt.
-        let mut cmd = ws.cargo(["test"]);
+        let mut cmd = test_build::cargo(ws, ["test"]);
         cmd.args(test_build::SCOPE)
             .args(["--test", "cosim", "sweep_slurm::"]);
         env.apply(&mut cmd);

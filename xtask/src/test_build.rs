@@ -97,10 +97,25 @@ pub const SCOPE: [&str; 6] = [
     "ilcosim-benches",
 ];
 
+/// A `cargo` command for the test stages: [`Workspace::cargo`] with `ZSTD_SYS_USE_PKG_CONFIG`
+/// set, so that zstd-sys (through rust-fmi's `zip`, the tests' second importer) links the
+/// system's libzstd, which `cargo xtask setup` installs, instead of compiling zstd's C
+/// sources (33.2 s against 3.6 s of CPU on this VM, docs/performance.md). Every test stage
+/// uses it, so the builds agree; a plain `cargo test` compiles the C sources as usual.
+pub fn cargo<I, S>(ws: &Workspace, args: I) -> std::process::Command
+where
+    I: IntoIterator<Item = S>,
+    S: AsRef<std::ffi::OsStr>,
+{
+    let mut cmd = ws.cargo(args);
+    cmd.env("ZSTD_SYS_USE_PKG_CONFIG", "1");
+    cmd
+}
+
 /// Runs `cargo test SCOPE --no-run` (diagnostics rendered to stderr as usual) and returns
 /// the artifacts it names.
 pub fn build(ws: &Workspace) -> Result<Artifacts> {
-    let mut cmd = ws.cargo(["test"]);
+    let mut cmd = cargo(ws, ["test"]);
     cmd.args(SCOPE)
         .args(["--no-run", "--message-format=json-render-diagnostics"]);
     let line = util::describe(&cmd);
