@@ -1,7 +1,8 @@
 //! Co-simulation master algorithms and ILC experiments ([`master`]) on the FMI 2.0 importer
 //! `fmi-import`, parameter sweeps ([`sweep`]), SSP systems read by the `ssp` crate
-//! ([`system`]), the export of a learned controller as an FMU ([`export`]) and slaves hosted
-//! in a child process ([`isolate`]); their result files are the `result-files` crate's. The
+//! ([`system`]), and the export of a learned controller as an FMU ([`export`]); slaves are
+//! hosted in a child process by the `slave-host` crate, and the result files are the
+//! `result-files` crate's. The
 //! `cosim` binary is the CLI ([`cli`]); a user's own binary can run the same CLI with further
 //! learning laws ([`master::laws`]).
 
@@ -10,7 +11,6 @@ extern crate self as cosim;
 
 pub mod cli;
 pub mod export;
-pub mod isolate;
 pub mod master;
 pub mod sweep;
 pub mod system;

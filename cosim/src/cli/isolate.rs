@@ -1,8 +1,8 @@
 //! `--isolate` and `--call-timeout` of `cosim simulate` and `cosim ilc`: the FMU instance
 //! lives in a child process, this program run as `cosim __fmu-worker COMMAND ARGS` (the
-//! command's own arguments, parsed again), served by [`cosim::isolate::WorkerChannel`] and
-//! driven by [`cosim::isolate::IsolatedSlave`]. What each command's worker builds and tells
-//! the master is here; the protocol and the process handling are in [`cosim::isolate`].
+//! command's own arguments, parsed again), served by [`slave_host::isolate::WorkerChannel`] and
+//! driven by [`slave_host::isolate::IsolatedSlave`]. What each command's worker builds and tells
+//! the master is here; the protocol and the process handling are in [`slave_host::isolate`].
 
 use super::ilc::IlcArgs;
 use super::simulate::{prepare, Prepared, SimulateArgs};
@@ -10,11 +10,11 @@ use super::values::positive;
 use anyhow::Context;
 use clap::{Args, Subcommand};
 use controller::Trajectory;
-use cosim::isolate::{IsolatedSlave, Isolation, WorkerChannel};
 use cosim::master::input::InputKind;
 use cosim::master::{arm_slave, run_records, EndingSlave, InputTable, SimulationSpec};
 use result_files::ColumnKind;
 use serde::{Deserialize, Serialize};
+use slave_host::isolate::{IsolatedSlave, Isolation, WorkerChannel};
 use std::ffi::OsString;
 use std::time::Duration;
 

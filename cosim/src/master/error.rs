@@ -1,6 +1,6 @@
 //! The master's error type.
 
-use super::slave::SlaveError;
+use slave_host::SlaveError;
 
 /// Why a simulation or ILC experiment stopped with an error. Messages name the trial, step
 /// and time where a slave call failed.

@@ -3,9 +3,9 @@
 //! before initialization, and two ways back to the initial state.
 
 use super::mixed_refs::MixedRefs;
-use super::slave::{EndingSlave, Slave, SlaveError};
 use fmi_import::{Assignment, Fmu, FmuState, ImportError, Instance};
 use model_description::Causality;
+use slave_host::{EndingSlave, Slave, SlaveError};
 use std::fmt;
 use std::str::FromStr;
 

@@ -25,9 +25,9 @@
 use super::error::MasterError;
 use super::noise::MeasurementNoise;
 use super::sensitivity::SensitivityModel;
-use super::slave::Slave;
 use controller::{Controller, IlcController, TrialMemory, TrialMetrics, TrialRecord};
 use result_files::trial_csv::Measured;
+use slave_host::Slave;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 

@@ -15,7 +15,6 @@ pub mod non_finite;
 pub mod recording;
 pub mod sensitivity;
 pub mod simulate;
-mod slave;
 
 pub use arm::{
     arm_controller, arm_experiment, arm_experiment_with_law, arm_sensitivity_model, arm_slave,
@@ -32,4 +31,4 @@ pub use non_finite::{first_non_finite, NonFinite};
 pub use recording::{column_kind, recorded_outputs, recorded_variables, Recorded};
 pub use sensitivity::{Difference, FiniteDifference, Linearisation, SensitivityModel};
 pub use simulate::{simulate, simulate_with, SimulationSpec, MAX_STEPS};
-pub use slave::{EndingSlave, Slave, SlaveError};
+pub use slave_host::{EndingSlave, Slave, SlaveError};

@@ -23,12 +23,12 @@
 
 use super::error::MasterError;
 use super::fmu_slave::{FmuSlave, Restart, SlaveSetup};
-use super::slave::Slave;
 use controller::{
     Controller, IlcController, IlcSettings, LawKind, Sensitivity, Trajectory, TrialMemory,
 };
 use fmi_import::{Fmu, FmuState};
 use nalgebra::DMatrix;
+use slave_host::Slave;
 use std::fmt;
 use std::str::FromStr;
 use std::sync::atomic::{AtomicBool, Ordering};

@@ -13,8 +13,8 @@
 
 use super::error::MasterError;
 use super::input::InputTable;
-use super::slave::Slave;
 use fmi_import::Fmu;
+use slave_host::Slave;
 
 /// The most communication steps a simulation may have. Every step is a row of the result,
 /// which is kept in memory, so a step far too small is refused before the run instead of
@@ -185,7 +185,7 @@ pub fn simulate_with<S: Slave + ?Sized>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::master::slave::SlaveError;
+    use slave_host::SlaveError;
 
     /// y = ∫u dt exactly for piecewise-constant u, and it logs the steps it was asked for.
     #[derive(Default)]

@@ -11,7 +11,7 @@
 use super::child::{describe, WorkerProcess};
 use super::pipe::ReadFailure;
 use super::protocol::{self, Greeting};
-use crate::master::{EndingSlave, Slave, SlaveError};
+use crate::{EndingSlave, Slave, SlaveError};
 use serde::de::DeserializeOwned;
 use std::collections::VecDeque;
 use std::ffi::OsString;

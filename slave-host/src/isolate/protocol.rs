@@ -19,9 +19,9 @@ pub(super) const SET_INPUTS: u8 = b'S';
 pub(super) const DO_STEP: u8 = b'D';
 /// Read the outputs: answered with m f64.
 pub(super) const GET_OUTPUTS: u8 = b'G';
-/// Back to the state right after initialization ([`crate::master::Slave::restart`]).
+/// Back to the state right after initialization ([`crate::Slave::restart`]).
 pub(super) const RESTART: u8 = b'R';
-/// End the simulation ([`crate::master::EndingSlave::end`]: fmi2Terminate).
+/// End the simulation ([`crate::EndingSlave::end`]: fmi2Terminate).
 pub(super) const END: u8 = b'T';
 /// Answer: done.
 pub(super) const OK: u8 = b'K';
@@ -36,9 +36,9 @@ pub(super) const MAX_MESSAGE: usize = 1 << 20;
 /// what the hosting command needs to know of it (`command`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Greeting<T> {
-    /// [`crate::master::Slave::n_inputs`] of the worker's slave.
+    /// [`crate::Slave::n_inputs`] of the worker's slave.
     pub n_inputs: usize,
-    /// [`crate::master::Slave::n_outputs`] of the worker's slave.
+    /// [`crate::Slave::n_outputs`] of the worker's slave.
     pub n_outputs: usize,
     /// The command's own part (`cosim simulate`: columns and experiment).
     pub command: T,

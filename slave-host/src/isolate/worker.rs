@@ -7,7 +7,7 @@
 use super::pipe::{set_nonblocking, RetryingReader};
 use super::progress::Progress;
 use super::protocol::{self, Greeting};
-use crate::master::EndingSlave;
+use crate::EndingSlave;
 use serde::Serialize;
 use std::fs::File;
 use std::io::{self, BufReader, BufWriter, Read, Write};

@@ -1,11 +1,11 @@
-//! Out-of-process slaves: a [`Slave`](crate::master::Slave) (an FMU instance) hosted in a
+//! Out-of-process slaves: a [`Slave`](crate::Slave) (an FMU instance) hosted in a
 //! child process, so that a crash, an abort, an `exit()` or a hang of the FMU's code ends
 //! only the child, and the master reports it (the FMU, the FMI function, the signal or exit
 //! status, or the timeout) and keeps what it computed. After the Open Simulation Platform's
 //! proxy-fmu.
 //!
 //! - [`IsolatedSlave`] (`proxy`): the master's side, a `Slave` and
-//!   [`EndingSlave`](crate::master::EndingSlave) like the in-process one, so every master
+//!   [`EndingSlave`](crate::EndingSlave) like the in-process one, so every master
 //!   algorithm runs on it unchanged. Calls without an answer are queued and sent with the
 //!   next that has one: a communication step is one write each way.
 //! - [`WorkerChannel`] (`worker`): the child's side, which serves any `EndingSlave`.
