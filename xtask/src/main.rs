@@ -22,8 +22,8 @@ usage: cargo xtask <command>
 
 commands:
   setup            install what is missing: libclang-dev, fonts-dejavu-core, python3-venv,
-                   libtbb12, slurm-wlm and munge through apt-get, and the pinned Python venv .venv/
-                   (tests/requirements.txt)
+                   libtbb12, pkg-config, libzstd-dev, slurm-wlm and munge through apt-get, and
+                   the pinned Python venv .venv/ (tests/requirements.txt)
   fmu              build the release plant and controller libraries and write
                    <target>/fmu/TwoLinkArm.fmu and <target>/fmu/IlcController.fmu
   test [--only STAGE]
