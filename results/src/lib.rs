@@ -17,5 +17,5 @@ pub mod trial_csv;
 pub use ilc_dir::{is_sampled_trial, ResultsDir, ResultsError, ResumePoint, DEFAULT_SYNC_INTERVAL};
 pub use partial_csv::{partial_path, PartialCsv};
 pub use result_csv::{write_result_csv, ColumnKind, RealFormat};
-pub use summary::SummaryRow;
+pub use summary::{SummaryColumns, SummaryRow};
 pub use trial_csv::Measured;

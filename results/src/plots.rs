@@ -355,6 +355,8 @@ mod tests {
                 trial: i,
                 error_l1: 0.26 * 0.8f64.powi(i as i32),
                 error_max: 0.1,
+                measured: None,
+                parameters: Vec::new(),
                 error_rms: vec![0.01, 0.02],
             })
             .collect();
@@ -382,6 +384,8 @@ mod tests {
             trial: 1,
             error_l1: 0.26,
             error_max: 0.1,
+            measured: None,
+            parameters: Vec::new(),
             error_rms: vec![0.01, 0.02],
         }];
         let curve = dir.path().join("error_vs_trial.png");

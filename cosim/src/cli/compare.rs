@@ -98,6 +98,8 @@ mod tests {
                 trial: i as u64 + 1,
                 error_l1: e,
                 error_max: e,
+                measured: None,
+                parameters: Vec::new(),
                 error_rms: vec![e, e],
             })
             .collect();

@@ -24,7 +24,7 @@ use cosim::master::{
 use cosim::sweep::Target;
 use fmi_import::Fmu;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use results::{is_sampled_trial, ResultsDir, SummaryRow};
+use results::{is_sampled_trial, ResultsDir, SummaryColumns, SummaryRow};
 use std::collections::BTreeMap;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -85,7 +85,8 @@ pub struct IlcArgs {
     workers: Option<u64>,
     /// Seeded zero-mean Gaussian noise on the measured q [rad] (and q̇ [rad/s]) that the
     /// feedback and the learning law see: SIGMA or SIGMA,SIGMA_DQ (default SIGMA_DQ = 0).
-    /// summary.csv keeps the true error; the measured one is printed.
+    /// summary.csv keeps the true error (from the plant's outputs) and adds the measured
+    /// one (columns measured_error_l1, measured_error_max, measured_error_rms1, ...).
     #[arg(long, value_name = "SIGMA[,SIGMA_DQ]", value_parser = noise_levels)]
     noise: Option<(f64, f64)>,
     /// Seed of --noise.
@@ -212,9 +213,13 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
         .out
         .clone()
         .unwrap_or_else(|| Path::new("results").join(args.friction.name()));
+    let mut columns = SummaryColumns::errors(n);
+    if noise.is_some() {
+        columns = columns.with_measured();
+    }
     let (memory, resume) = match &args.memory {
         Some(path) => {
-            let (memory, point) = ResultsDir::resume_point(&dir, n, path)?;
+            let (memory, point) = ResultsDir::resume_point(&dir, &columns, path)?;
             (Some(memory), Some(point))
         }
         None => (None, None),
@@ -283,7 +288,7 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
     }
     let results = match resume {
         Some(point) => ResultsDir::resume(&dir, point)?,
-        None => ResultsDir::create(&dir, n)?,
+        None => ResultsDir::create(&dir, columns)?,
     };
     // An interval too long for a Duration never comes: sync only at the end.
     let interval = Duration::try_from_secs_f64(args.sync_interval).unwrap_or(Duration::MAX);
@@ -295,22 +300,16 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
     let stop = super::signals::stop_flag();
     let bar = progress(args.trials, done.min(args.trials));
     let last = args.trials;
-    let mut measured = Vec::new();
     let mut growth = GrowthWarning::default();
     let started = Instant::now();
     let run = experiment.run(last, &stop, |outcome: &TrialOutcome<'_>| {
         let row = SummaryRow {
-            trial: outcome.trial,
-            error_l1: outcome.metrics.error_l1,
-            error_max: outcome.metrics.error_max,
-            error_rms: outcome.metrics.error_rms.clone(),
+            measured: outcome.measured_metrics.clone(),
+            ..SummaryRow::new(outcome.trial, &outcome.metrics)
         };
         let sampled = is_sampled_trial(outcome.trial, last);
         let samples = sampled.then_some((outcome.record, outcome.measured));
         results.record_trial(row, samples, outcome.memory)?;
-        if let Some(m) = &outcome.measured_metrics {
-            measured.push((outcome.trial, m.error_l1));
-        }
         if let Some(warning) = growth.check(results.rows()) {
             bar.suspend(|| log::warn!("{warning}"));
         }
@@ -349,7 +348,12 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
         log::warn!("{problem}");
     }
     print_summary(results.rows(), results.dir());
-    if let (Some(first), Some(last)) = (measured.first(), measured.last()) {
+    let measured = |r: &SummaryRow| Some((r.trial, r.measured.as_ref()?.error_l1));
+    let rows = results.rows();
+    if let (Some(first), Some(last)) = (
+        rows.first().and_then(measured),
+        rows.last().and_then(measured),
+    ) {
         println!(
             "measured error_l1 (the noisy q the controller saw): trial {} {:.4e}, trial {} {:.4e}",
             first.0, first.1, last.0, last.1
@@ -548,6 +552,8 @@ mod tests {
             trial,
             error_l1,
             error_max: 0.0,
+            measured: None,
+            parameters: Vec::new(),
             error_rms: vec![0.0, 0.0],
         };
         let mut growth = super::GrowthWarning::default();

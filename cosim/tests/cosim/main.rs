@@ -13,6 +13,7 @@ mod importer_findings;
 mod inspect_reads_only;
 mod isolate_simulate;
 mod kill_fixtures;
+mod noise_summary;
 mod non_finite_outputs;
 mod norm_optimal_cli;
 mod reliability_kill;

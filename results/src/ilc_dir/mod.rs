@@ -64,7 +64,7 @@ pub use resume::ResumePoint;
 
 use crate::memory_slots::MemorySlots;
 use crate::plots::{plot_error_vs_trial, plot_trial_samples, TrialSignal};
-use crate::summary::{SummaryLog, SummaryRow};
+use crate::summary::{SummaryColumns, SummaryLog, SummaryRow};
 use crate::trial_csv::{read_trial_series, write_trial_csv, Measured};
 use atomic_write::{remove_if_present, sync_dir, sync_file, write_atomically_with, Flush};
 use controller::{TrialMemory, TrialRecord};
@@ -95,7 +95,7 @@ pub fn is_sampled_trial(trial: u64, last: u64) -> bool {
 #[derive(Debug)]
 pub struct ResultsDir {
     dir: PathBuf,
-    n_joints: usize,
+    columns: SummaryColumns,
     rows: Vec<SummaryRow>,
     /// Whether the files of an earlier experiment are still to be removed (by the first
     /// [`ResultsDir::record_trial`] of a new one).
@@ -122,18 +122,19 @@ pub struct ResultsDir {
 }
 
 impl ResultsDir {
-    /// Prepares `dir` for a new experiment: creates it and `trials/`. The files of an
+    /// Prepares `dir` for a new experiment whose summary has `columns`: creates it and
+    /// `trials/`. The files of an
     /// earlier experiment there (`summary.csv`, `memory.json`, `memory.slots`,
     /// `trials/trial_*.csv`, plots) are removed when the first trial is recorded, so a run
     /// that fails or is stopped before it completes a trial leaves them as they were.
-    pub fn create(dir: &Path, n_joints: usize) -> Result<Self, ResultsError> {
+    pub fn create(dir: &Path, columns: SummaryColumns) -> Result<Self, ResultsError> {
         Ok(Self {
             earlier: true,
-            ..Self::open(dir, n_joints)?
+            ..Self::open(dir, columns)?
         })
     }
 
-    fn open(dir: &Path, n_joints: usize) -> Result<Self, ResultsError> {
+    fn open(dir: &Path, columns: SummaryColumns) -> Result<Self, ResultsError> {
         let trials = dir.join("trials");
         std::fs::create_dir_all(&trials).map_err(|source| ResultsError::Dir {
             path: trials.clone(),
@@ -143,7 +144,7 @@ impl ResultsDir {
         remove_unfinished_writes(&trials)?;
         Ok(Self {
             dir: dir.to_owned(),
-            n_joints,
+            columns,
             rows: Vec::new(),
             earlier: false,
             summary_len: None,
@@ -221,7 +222,7 @@ impl ResultsDir {
             Some(log) => log,
             None => {
                 let len = self.summary_len.unwrap_or(0);
-                let log = SummaryLog::open_at(&self.summary_path(), self.n_joints, len)?;
+                let log = SummaryLog::open_at(&self.summary_path(), &self.columns, len)?;
                 self.summary.insert(log)
             }
         };
@@ -345,7 +346,7 @@ impl ResultsDir {
         match sampled_trials(&self.dir) {
             Ok(trials) => {
                 for trial in trials.into_iter().filter(|&t| t <= last) {
-                    match read_trial_series(&self.trial_path(trial), self.n_joints) {
+                    match read_trial_series(&self.trial_path(trial), self.columns.n_joints()) {
                         Ok(series) => samples.push((trial, series)),
                         Err(e) => problems.push(e),
                     }

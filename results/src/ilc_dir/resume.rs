@@ -6,7 +6,7 @@ use super::{
     is_sampled_trial, sampled_trials, trial_path, ResultsDir, ResultsError, MEMORY, SLOTS,
 };
 use crate::memory_slots::read_latest;
-use crate::summary::{scan_summary, SummaryRow, SummaryScan};
+use crate::summary::{scan_summary, SummaryColumns, SummaryRow, SummaryScan};
 use crate::trial_csv::read_trial_series;
 use controller::TrialMemory;
 use std::path::Path;
@@ -15,7 +15,7 @@ use std::path::Path;
 /// go with the memory, and why `memory.slots` was not taken, if it was not.
 #[derive(Debug)]
 pub struct ResumePoint {
-    n_joints: usize,
+    columns: SummaryColumns,
     rows: Vec<SummaryRow>,
     summary_len: Option<u64>,
     recovered: Option<String>,
@@ -33,7 +33,8 @@ impl ResumePoint {
 }
 
 impl ResultsDir {
-    /// Finds where an experiment in `dir` resumes from the memory file `memory` (see the
+    /// Finds where an experiment in `dir` whose summary has `columns` (a summary of other
+    /// columns is an error) resumes from the memory file `memory` (see the
     /// [module docs](super)) and loads that memory; reads only. A memory from elsewhere is
     /// used as it is: the summary rows after its trial count are dropped, and a directory
     /// without a summary starts a new one whose first row is the memory's next trial. The
@@ -41,12 +42,12 @@ impl ResultsDir {
     /// the trial files hold the trials of the slot.
     pub fn resume_point(
         dir: &Path,
-        n_joints: usize,
+        columns: &SummaryColumns,
         memory: &Path,
     ) -> Result<(TrialMemory, ResumePoint), ResultsError> {
         let summary_path = dir.join("summary.csv");
         let scan = match summary_path.try_exists() {
-            Ok(true) => Some(scan_summary(&summary_path, n_joints)?),
+            Ok(true) => Some(scan_summary(&summary_path, columns)?),
             _ => None,
         };
         let own = same_file(&dir.join(MEMORY), memory);
@@ -92,7 +93,7 @@ impl ResultsDir {
         let point = ResumePoint {
             ahead: (memory.trials() > saved).then(|| memory.clone()),
             slots: own && slots.exists(),
-            n_joints,
+            columns: columns.clone(),
             rows: scan
                 .as_ref()
                 .map_or_else(Vec::new, |s| s.rows[..kept.min(s.rows.len())].to_vec()),
@@ -113,7 +114,7 @@ impl ResultsDir {
             keep_slots: point.ahead.is_some(),
             unsynced: point.ahead,
             unfinished: point.slots,
-            ..Self::open(dir, point.n_joints)?
+            ..Self::open(dir, point.columns)?
         })
     }
 }

@@ -30,6 +30,8 @@ fn row(trial: u64) -> SummaryRow {
         error_l1: 1.0 / trial as f64,
         error_max: 0.5,
         error_rms: vec![0.1, 0.2],
+        measured: None,
+        parameters: Vec::new(),
     }
 }
 
@@ -51,7 +53,7 @@ fn samples() -> (TrialRecord, Measured) {
 /// `memory.slots` holding trials `slots` − 1 and `slots`, if given.
 fn crashed(trials: u64, memory_at: u64, slots: Option<u64>) -> tempfile::TempDir {
     let dir = tempfile::tempdir().unwrap();
-    let mut results = ResultsDir::create(dir.path(), 2).unwrap();
+    let mut results = ResultsDir::create(dir.path(), SummaryColumns::errors(2)).unwrap();
     let (record, measured) = samples();
     for t in 1..=trials {
         let sampled = is_sampled_trial(t, u64::MAX).then_some((&record, &measured));
@@ -68,7 +70,7 @@ fn crashed(trials: u64, memory_at: u64, slots: Option<u64>) -> tempfile::TempDir
 }
 
 fn resume(dir: &Path) -> Result<(TrialMemory, ResumePoint), ResultsError> {
-    ResultsDir::resume_point(dir, 2, &dir.join("memory.json"))
+    ResultsDir::resume_point(dir, &SummaryColumns::errors(2), &dir.join("memory.json"))
 }
 
 #[test]
@@ -109,7 +111,7 @@ fn a_memory_from_elsewhere_needs_the_rows_it_counts_unless_the_directory_is_new(
     let other = tempfile::tempdir().unwrap();
     let elsewhere = other.path().join("m.json");
     memory(5).save(&elsewhere).unwrap();
-    let err = ResultsDir::resume_point(dir.path(), 2, &elsewhere)
+    let err = ResultsDir::resume_point(dir.path(), &SummaryColumns::errors(2), &elsewhere)
         .unwrap_err()
         .to_string();
     assert!(
@@ -119,11 +121,13 @@ fn a_memory_from_elsewhere_needs_the_rows_it_counts_unless_the_directory_is_new(
     assert!(err.contains("the directory the memory came from"), "{err}");
     // The directory's slots are not this memory's.
     memory(2).save(&elsewhere).unwrap();
-    let (m, _) = ResultsDir::resume_point(dir.path(), 2, &elsewhere).unwrap();
+    let (m, _) =
+        ResultsDir::resume_point(dir.path(), &SummaryColumns::errors(2), &elsewhere).unwrap();
     assert_eq!(m.trials(), 2);
     // A fresh directory resumed from a memory elsewhere starts an empty summary.
     let fresh = other.path().join("fresh");
-    let (m, point) = ResultsDir::resume_point(&fresh, 2, &elsewhere).unwrap();
+    let (m, point) =
+        ResultsDir::resume_point(&fresh, &SummaryColumns::errors(2), &elsewhere).unwrap();
     assert_eq!(m.trials(), 2);
     assert!(ResultsDir::resume(&fresh, point).unwrap().rows().is_empty());
 }
@@ -230,7 +234,7 @@ fn a_resume_with_nothing_to_trust_says_what_to_do() {
 #[test]
 fn checkpoints_follow_the_interval_and_finish_removes_the_slots() {
     let dir = tempfile::tempdir().unwrap();
-    let mut results = ResultsDir::create(dir.path(), 2)
+    let mut results = ResultsDir::create(dir.path(), SummaryColumns::errors(2))
         .unwrap()
         .sync_interval(Duration::ZERO);
     let saved = results.memory_path();
@@ -285,7 +289,7 @@ fn unfinished_atomic_writes_of_a_killed_run_are_removed() {
 fn create_removes_an_earlier_experiment() {
     let dir = crashed(1, 1, Some(1));
     // A new experiment keeps them until it has a trial of its own.
-    let mut fresh = ResultsDir::create(dir.path(), 2).unwrap();
+    let mut fresh = ResultsDir::create(dir.path(), SummaryColumns::errors(2)).unwrap();
     assert!(fresh.trial_path(1).exists() && fresh.summary_path().exists());
     assert!(fresh.memory_path().exists() && fresh.slots_path().exists());
     let mut other = memory(1);

@@ -7,7 +7,7 @@
 #![allow(dead_code)]
 
 use controller::TrialMemory;
-use results::ResultsDir;
+use results::{ResultsDir, SummaryColumns};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
@@ -101,7 +101,7 @@ pub fn check_consistent(dir: &Path, kill: usize) -> Left {
         let saved = TrialMemory::load(&memory)
             .unwrap_or_else(|e| panic!("kill {kill}: memory.json does not load: {e}"))
             .trials();
-        let (resumed, point) = ResultsDir::resume_point(dir, 2, &memory)
+        let (resumed, point) = ResultsDir::resume_point(dir, &SummaryColumns::errors(2), &memory)
             .unwrap_or_else(|e| panic!("kill {kill}: no resume: {e}"));
         assert_eq!(point.recovered(), None, "kill {kill}");
         let trials = resumed.trials();
