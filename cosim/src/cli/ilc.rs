@@ -103,9 +103,11 @@ pub struct IlcArgs {
     trajectory: Option<PathBuf>,
     /// How each trial returns to the initial state: restore (fmi2SetFMUstate of the state
     /// saved after initialization, the faster) or reset (fmi2Reset and initialization).
-    #[arg(long, value_name = "METHOD", default_value = "restore",
-          value_parser = |s: &str| s.parse::<Restart>())]
-    restart: Restart,
+    /// Default: restore, or reset with --drift.
+    #[arg(long, value_name = "METHOD", value_parser = |s: &str| s.parse::<Restart>())]
+    restart: Option<Restart>,
+    #[command(flatten)]
+    drift: super::drift::DriftArgs,
     /// Results directory (default: results/<friction>): summary.csv (a row per trial),
     /// memory.json (the trial memory; while the run lasts, the one of the last sync, and
     /// memory.slots the one of each trial), trials/trial_NNNN.csv (the samples of trials 1,
@@ -213,10 +215,11 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
         .out
         .clone()
         .unwrap_or_else(|| Path::new("results").join(args.friction.name()));
-    let mut columns = SummaryColumns::errors(n);
+    let mut columns = SummaryColumns::errors(n).with_parameters(args.drift.names());
     if noise.is_some() {
         columns = columns.with_measured();
     }
+    args.drift.record(&mut settings);
     let (memory, resume) = match &args.memory {
         Some(path) => {
             let (memory, point) = ResultsDir::resume_point(&dir, &columns, path)?;
@@ -261,14 +264,15 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
         parameters: args.params.clone(),
         settings,
         step: args.step,
-        restart: args.restart,
+        restart: args.drift.restart(args.restart)?,
     };
     let resumed = memory.as_ref().map(TrialMemory::trials);
     let needs_model = law.needs_sensitivity();
     let experiment =
         arm_experiment_with_law(&fmu, "plant", trajectory.clone(), &config, law, memory);
-    let mut experiment = experiment
+    let experiment = experiment
         .with_context(|| format!("cannot set up the ILC experiment on {}", args.fmu.display()))?;
+    let mut experiment = args.drift.apply(experiment, &fmu)?;
     if needs_model {
         let model = arm_sensitivity_model(
             model_fmu.as_ref().unwrap_or(&fmu),
@@ -305,6 +309,7 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
     let run = experiment.run(last, &stop, |outcome: &TrialOutcome<'_>| {
         let row = SummaryRow {
             measured: outcome.measured_metrics.clone(),
+            parameters: outcome.parameters.clone(),
             ..SummaryRow::new(outcome.trial, &outcome.metrics)
         };
         let sampled = is_sampled_trial(outcome.trial, last);

@@ -8,6 +8,7 @@
 //! completed trial exits with status 130.
 
 mod compare;
+mod drift;
 mod ilc;
 mod inspect;
 mod isolate;
@@ -41,7 +42,7 @@ enum Command {
     /// exit status 1 when there is any.
     Validate(validate::ValidateArgs),
     /// Run an iterative-learning-control experiment on the TwoLinkArm plant FMU.
-    Ilc(ilc::IlcArgs),
+    Ilc(Box<ilc::IlcArgs>),
     /// Compare the learning curves of several `cosim ilc` results (table and plot).
     Compare(compare::CompareArgs),
     /// Run one ILC experiment per parameter set (grid or Monte Carlo) in parallel.

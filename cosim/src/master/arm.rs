@@ -7,6 +7,7 @@
 //! starts on the reference, as in the paper), then the user's `NAME=VALUE` assignments
 //! (which may override either deliberately).
 
+use super::drift::{DriftSpec, ParameterDrift};
 use super::error::MasterError;
 use super::fmu_slave::{FmuSlave, Restart, SlaveSetup};
 use super::ilc::IlcExperiment;
@@ -183,6 +184,20 @@ pub fn arm_experiment_with_law(
     };
     let slave = FmuSlave::new(fmu, name, setup)?;
     IlcExperiment::new(slave, controller)
+}
+
+/// The drift of `specs` (from `seed`) on the plant of `experiment` (instantiated from `fmu`),
+/// each parameter drifting from its value in the initialized instance (its start value or
+/// the run's `--param`). The experiment's restart must be [`Restart::ResetAndInitialize`]
+/// (see [`super::drift`]).
+pub fn arm_drift(
+    experiment: &mut IlcExperiment<FmuSlave>,
+    fmu: &Fmu,
+    specs: &[DriftSpec],
+    seed: u64,
+) -> Result<ParameterDrift, MasterError> {
+    let instance = experiment.slave_mut().instance_mut();
+    ParameterDrift::new(fmu, specs, seed, |name| instance.get_real(name))
 }
 
 /// The model a model-based law (norm-optimal ILC) is linearised on: `model_fmu` (the plant

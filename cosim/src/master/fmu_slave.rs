@@ -4,7 +4,7 @@
 
 use super::mixed_refs::MixedRefs;
 use super::slave::{Slave, SlaveError};
-use fmi_import::{Assignment, Fmu, FmuState, ImportError, Instance};
+use fmi_import::{Assignment, Fmu, FmuState, ImportError, Instance, Value};
 use model_description::Causality;
 use std::fmt;
 use std::str::FromStr;
@@ -82,6 +82,9 @@ pub struct FmuSlave {
     outputs: MixedRefs,
     setup: SlaveSetup,
     initial: Option<FmuState>,
+    /// Values set after `setup.parameters` from the next restart on
+    /// ([`Slave::set_restart_parameters`]).
+    overrides: Vec<Assignment>,
 }
 
 impl FmuSlave {
@@ -117,6 +120,7 @@ impl FmuSlave {
             outputs,
             setup,
             initial: None,
+            overrides: Vec::new(),
         };
         slave.initialize()?;
         if slave.setup.restart == Restart::RestoreState {
@@ -125,9 +129,10 @@ impl FmuSlave {
         Ok(slave)
     }
 
-    /// Applies the parameters and runs set-up and initialization.
+    /// Applies the parameters (the set-up's, then those set for restarts) and runs set-up
+    /// and initialization.
     fn initialize(&mut self) -> Result<(), ImportError> {
-        for assignment in &self.setup.parameters {
+        for assignment in self.setup.parameters.iter().chain(&self.overrides) {
             self.instance.apply(assignment)?;
         }
         self.instance
@@ -166,6 +171,34 @@ impl Slave for FmuSlave {
 
     fn get_outputs(&mut self, y: &mut [f64]) -> Result<(), SlaveError> {
         Ok(self.outputs.get(&mut self.instance, y)?)
+    }
+
+    /// Only with [`Restart::ResetAndInitialize`]: a `fixed` parameter can be set only before
+    /// initialization, and restoring the state saved after the first initialization would
+    /// bring the old values back.
+    fn set_restart_parameters(&mut self, parameters: &[(String, f64)]) -> Result<(), SlaveError> {
+        if self.setup.restart == Restart::RestoreState {
+            return Err(format!(
+                "parameters ({}) can change between trials only when each trial restarts by \
+                 fmi2Reset and initialization (restart `reset`): under FMI 2.0 a fixed \
+                 parameter is set before initialization, and restoring the state saved \
+                 after it brings the old values back",
+                parameters
+                    .iter()
+                    .map(|(n, _)| n.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
+            .into());
+        }
+        self.overrides = parameters
+            .iter()
+            .map(|(name, value)| Assignment {
+                name: name.clone(),
+                value: Value::Real(*value),
+            })
+            .collect();
+        Ok(())
     }
 
     fn restart(&mut self) -> Result<(), SlaveError> {

@@ -22,6 +22,7 @@
 //!
 //! How the built-in laws behave on TwoLinkArm.fmu, measured, is in `docs/learning.md`.
 
+use super::drift::ParameterDrift;
 use super::error::MasterError;
 use super::noise::MeasurementNoise;
 use super::sensitivity::SensitivityModel;
@@ -41,6 +42,9 @@ pub struct TrialOutcome<'a> {
     pub metrics: TrialMetrics,
     /// Error measures from the noisy measurements the controller saw, with noise on.
     pub measured_metrics: Option<TrialMetrics>,
+    /// The values the drifting plant parameters had in this trial
+    /// ([`IlcExperiment::with_drift`]; empty without drift).
+    pub parameters: Vec<f64>,
     /// e, ė and τ on the grid (N + 1 samples).
     pub record: &'a TrialRecord,
     /// Measured q and q̇ on the grid.
@@ -81,6 +85,8 @@ pub struct IlcExperiment<S: Slave> {
     model: Option<SensitivityModel>,
     /// Noise on the measurements, and the record of the true errors it needs.
     noise: Option<(MeasurementNoise, TrialRecord)>,
+    /// Plant parameters that change from trial to trial.
+    drift: Option<ParameterDrift>,
 }
 
 impl<S: Slave> IlcExperiment<S> {
@@ -104,6 +110,7 @@ impl<S: Slave> IlcExperiment<S> {
             ran_with: None,
             model: None,
             noise: None,
+            drift: None,
             slave,
             controller,
         })
@@ -125,6 +132,14 @@ impl<S: Slave> IlcExperiment<S> {
         )?;
         self.noise = Some((noise, record));
         Ok(self)
+    }
+
+    /// The experiment with plant parameters that drift from trial to trial: before each
+    /// trial the slave is given that trial's values ([`Slave::set_restart_parameters`]),
+    /// which its restart applies.
+    pub fn with_drift(mut self, drift: ParameterDrift) -> Self {
+        self.drift = Some(drift);
+        self
     }
 
     /// The controller (its memory holds the trial count and the learned feedforward).
@@ -164,6 +179,7 @@ impl<S: Slave> IlcExperiment<S> {
                 break;
             }
             let trial = self.controller.memory().trials() + 1;
+            let parameters = self.drift_to(trial)?;
             self.run_trial(trial)?;
             let (metrics, measured_metrics) = match &self.noise {
                 Some((_, truth)) => (truth.metrics(), Some(self.record.metrics())),
@@ -179,6 +195,7 @@ impl<S: Slave> IlcExperiment<S> {
                 trial,
                 metrics,
                 measured_metrics,
+                parameters,
                 record: &self.record,
                 measured: &self.measured,
                 memory: self.controller.memory(),
@@ -216,6 +233,25 @@ impl<S: Slave> IlcExperiment<S> {
         let started = Instant::now();
         law.set_sensitivity(linearisation.sensitivity)?;
         Ok(Some((linearisation.elapsed, started.elapsed())))
+    }
+
+    /// Gives the slave the drifting parameters' values of `trial`, and returns them.
+    fn drift_to(&mut self, trial: u64) -> Result<Vec<f64>, MasterError> {
+        let Some(drift) = &self.drift else {
+            return Ok(Vec::new());
+        };
+        let values = drift.values(trial);
+        let named: Vec<(String, f64)> = drift.names().into_iter().zip(values.clone()).collect();
+        self.slave
+            .set_restart_parameters(&named)
+            .map_err(|source| MasterError::Slave {
+                trial: Some(trial),
+                operation: "set_restart_parameters",
+                k: 0,
+                t: 0.0,
+                source,
+            })?;
+        Ok(values)
     }
 
     /// Runs one trial (see the [module docs](self)) into the record and measured buffers.

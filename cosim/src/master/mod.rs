@@ -4,6 +4,7 @@
 //! inputs held constant over each communication step.
 
 pub mod arm;
+pub mod drift;
 mod error;
 pub mod fmu_slave;
 pub mod ilc;
@@ -18,9 +19,10 @@ pub mod simulate;
 mod slave;
 
 pub use arm::{
-    arm_experiment, arm_experiment_with_law, arm_sensitivity_model, ArmIlcConfig, Friction,
-    FRICTION_PARAMETER,
+    arm_drift, arm_experiment, arm_experiment_with_law, arm_sensitivity_model, ArmIlcConfig,
+    Friction, FRICTION_PARAMETER,
 };
+pub use drift::{DriftKind, DriftSpec, ParameterDrift};
 pub use error::MasterError;
 pub use fmu_slave::{FmuSlave, Restart, SlaveSetup};
 pub use ilc::{IlcExperiment, RunSummary, TrialOutcome};

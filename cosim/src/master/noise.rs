@@ -65,14 +65,18 @@ impl MeasurementNoise {
             if sigma == 0.0 {
                 continue;
             }
-            let m = base + c as u64;
-            // 1 − u lies in (0, 1], so the logarithm is finite.
-            let u1 = 1.0 - self.rng.nth_unit(2 * m);
-            let u2 = self.rng.nth_unit(2 * m + 1);
-            let z = (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos();
-            *value += sigma * z;
+            *value += sigma * standard_normal(&self.rng, base + c as u64);
         }
     }
+}
+
+/// The standard normal number of index `m` of `rng`: the Box–Muller transform of its outputs
+/// 2m and 2m + 1.
+pub(crate) fn standard_normal(rng: &SplitMix64, m: u64) -> f64 {
+    // 1 − u lies in (0, 1], so the logarithm is finite.
+    let u1 = 1.0 - rng.nth_unit(2 * m);
+    let u2 = rng.nth_unit(2 * m + 1);
+    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
 }
 
 #[cfg(test)]

@@ -29,6 +29,18 @@ pub trait Slave {
     fn get_outputs(&mut self, y: &mut [f64]) -> Result<(), SlaveError>;
 
     /// Returns to the state right after initialization (the start of a trial), with the
-    /// same parameters.
+    /// same parameters (and those of [`Slave::set_restart_parameters`]).
     fn restart(&mut self) -> Result<(), SlaveError>;
+
+    /// Sets Real parameters by name, to take effect from the next [`Slave::restart`] on
+    /// (plant parameters that drift between trials). A slave that cannot change its
+    /// parameters refuses, as by default.
+    fn set_restart_parameters(&mut self, parameters: &[(String, f64)]) -> Result<(), SlaveError> {
+        let names: Vec<&str> = parameters.iter().map(|(n, _)| n.as_str()).collect();
+        Err(format!(
+            "this slave cannot change its parameters between trials ({})",
+            names.join(", ")
+        )
+        .into())
+    }
 }

@@ -5,6 +5,7 @@ mod cli_bad_input;
 mod cli_commands;
 mod cli_errors;
 mod cosim_cli;
+mod drift_cli;
 mod end_of_run;
 mod ilc_crash_points;
 mod ilc_loop;
