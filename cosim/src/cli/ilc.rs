@@ -25,7 +25,7 @@ use cosim::master::{
 use cosim::sweep::Target;
 use fmi_import::Fmu;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use result_files::{is_sampled_trial, ResultsDir, SummaryRow};
+use result_files::{is_sampled_trial, ResultsDir, SummaryColumns, SummaryRow};
 use std::collections::BTreeMap;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -86,7 +86,8 @@ pub struct IlcArgs {
     workers: Option<u64>,
     /// Seeded zero-mean Gaussian noise on the measured q [rad] (and q̇ [rad/s]) that the
     /// feedback and the learning law see: SIGMA or SIGMA,SIGMA_DQ (default SIGMA_DQ = 0).
-    /// summary.csv keeps the true error; the measured one is printed.
+    /// summary.csv keeps the true error (from the plant's outputs) and adds the measured
+    /// one (columns measured_error_l1, measured_error_max, measured_error_rms1, ...).
     #[arg(long, value_name = "SIGMA[,SIGMA_DQ]", value_parser = noise_levels)]
     noise: Option<(f64, f64)>,
     /// Seed of --noise.
@@ -103,9 +104,11 @@ pub struct IlcArgs {
     pub(super) trajectory: Option<PathBuf>,
     /// How each trial returns to the initial state: restore (fmi2SetFMUstate of the state
     /// saved after initialization, the faster) or reset (fmi2Reset and initialization).
-    #[arg(long, value_name = "METHOD", default_value = "restore",
-          value_parser = |s: &str| s.parse::<Restart>())]
-    restart: Restart,
+    /// Default: restore, or reset with --drift.
+    #[arg(long, value_name = "METHOD", value_parser = |s: &str| s.parse::<Restart>())]
+    restart: Option<Restart>,
+    #[command(flatten)]
+    drift: super::drift::DriftArgs,
     /// Results directory (default: results/<friction>): summary.csv (a row per trial),
     /// memory.json (the trial memory; while the run lasts, the one of the last sync, and
     /// memory.slots the one of each trial), trials/trial_NNNN.csv (the samples of trials 1,
@@ -147,14 +150,14 @@ impl IlcArgs {
     /// The plant's part of the experiment's configuration (friction model, parameters,
     /// step, restart), what an isolated plant's worker sets its instance up with; the
     /// controller settings, which the plant does not use, are the paper's.
-    pub(super) fn plant_config(&self) -> ArmIlcConfig {
-        ArmIlcConfig {
+    pub(super) fn plant_config(&self) -> anyhow::Result<ArmIlcConfig> {
+        Ok(ArmIlcConfig {
             friction: self.friction.clone(),
             parameters: self.params.clone(),
             settings: IlcSettings::paper(),
             step: self.step,
-            restart: self.restart,
-        }
+            restart: self.drift.restart(self.restart)?,
+        })
     }
 }
 
@@ -230,9 +233,14 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
         .out
         .clone()
         .unwrap_or_else(|| Path::new("results").join(args.friction.name()));
+    let mut columns = SummaryColumns::errors(n).with_parameters(args.drift.names());
+    if noise.is_some() {
+        columns = columns.with_measured();
+    }
+    args.drift.record(&mut settings);
     let (memory, resume) = match &args.memory {
         Some(path) => {
-            let (memory, point) = ResultsDir::resume_point(&dir, n, path)?;
+            let (memory, point) = ResultsDir::resume_point(&dir, &columns, path)?;
             (Some(memory), Some(point))
         }
         None => (None, None),
@@ -281,7 +289,7 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
         parameters: args.params.clone(),
         settings,
         step: args.step,
-        restart: args.restart,
+        restart: args.drift.restart(args.restart)?,
     };
     let resumed = memory.as_ref().map(TrialMemory::trials);
     let experiment = plant_experiment(args, fmu.as_ref(), trajectory.clone(), &config, law, memory);
@@ -300,7 +308,7 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
     }
     let results = match resume {
         Some(point) => ResultsDir::resume(&dir, point)?,
-        None => ResultsDir::create(&dir, n)?,
+        None => ResultsDir::create(&dir, columns)?,
     };
     // An interval too long for a Duration never comes: sync only at the end.
     let interval = Duration::try_from_secs_f64(args.sync_interval).unwrap_or(Duration::MAX);
@@ -312,22 +320,17 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
     let stop = super::signals::stop_flag();
     let bar = progress(args.trials, done.min(args.trials));
     let last = args.trials;
-    let mut measured = Vec::new();
     let mut growth = GrowthWarning::default();
     let started = Instant::now();
     let run = experiment.run(last, &stop, |outcome: &TrialOutcome<'_>| {
         let row = SummaryRow {
-            trial: outcome.trial,
-            error_l1: outcome.metrics.error_l1,
-            error_max: outcome.metrics.error_max,
-            error_rms: outcome.metrics.error_rms.clone(),
+            measured: outcome.measured_metrics.clone(),
+            parameters: outcome.parameters.clone(),
+            ..SummaryRow::new(outcome.trial, &outcome.metrics)
         };
         let sampled = is_sampled_trial(outcome.trial, last);
         let samples = sampled.then_some((outcome.record, outcome.measured));
         results.record_trial(row, samples, outcome.memory)?;
-        if let Some(m) = &outcome.measured_metrics {
-            measured.push((outcome.trial, m.error_l1));
-        }
         if let Some(warning) = growth.check(results.rows()) {
             bar.suspend(|| log::warn!("{warning}"));
         }
@@ -366,7 +369,12 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
         log::warn!("{problem}");
     }
     print_summary(results.rows(), results.dir());
-    if let (Some(first), Some(last)) = (measured.first(), measured.last()) {
+    let measured = |r: &SummaryRow| Some((r.trial, r.measured.as_ref()?.error_l1));
+    let rows = results.rows();
+    if let (Some(first), Some(last)) = (
+        rows.first().and_then(measured),
+        rows.last().and_then(measured),
+    ) {
         println!(
             "measured error_l1 (the noisy q the controller saw): trial {} {:.4e}, trial {} {:.4e}",
             first.0, first.1, last.0, last.1
@@ -421,18 +429,28 @@ fn plant_experiment(
     law: Box<dyn controller::LearningLaw>,
     memory: Option<TrialMemory>,
 ) -> anyhow::Result<IlcExperiment<Box<dyn EndingSlave>>> {
-    let (slave, records): (Box<dyn EndingSlave>, _) = match fmu {
-        Some(fmu) => (
-            Box::new(arm_slave(fmu, "plant", &*trajectory, config)?),
-            run_records(fmu, config)?,
-        ),
+    let (slave, records, drift): (Box<dyn EndingSlave>, _, _) = match fmu {
+        Some(fmu) => {
+            let mut slave = arm_slave(fmu, "plant", &*trajectory, config)?;
+            let drift = args.drift.build(&mut slave, fmu)?;
+            (Box::new(slave), run_records(fmu, config)?, drift)
+        }
         None => {
+            anyhow::ensure!(
+                args.drift.is_empty(),
+                "--drift cannot be combined with --isolate: the isolated plant takes no \
+                 parameters between trials"
+            );
             let (slave, records) = super::isolate::spawn_ilc_plant(args)?;
-            (Box::new(slave), records)
+            (Box::new(slave), records, None)
         }
     };
     let controller = arm_controller(trajectory, config, records, law, memory)?;
-    Ok(IlcExperiment::new(slave, controller)?)
+    let experiment = IlcExperiment::new(slave, controller)?;
+    Ok(match drift {
+        Some(drift) => experiment.with_drift(drift),
+        None => experiment,
+    })
 }
 
 /// `SIGMA` or `SIGMA,SIGMA_DQ`, each finite and ≥ 0.
@@ -598,6 +616,8 @@ mod tests {
             trial,
             error_l1,
             error_max: 0.0,
+            measured: None,
+            parameters: Vec::new(),
             error_rms: vec![0.0, 0.0],
         };
         let mut growth = super::GrowthWarning::default();

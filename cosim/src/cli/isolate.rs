@@ -162,7 +162,7 @@ pub(super) fn spawn_ilc_plant(
 /// The worker's slave of `cosim ilc`: the plant as [`arm_slave`] sets it up in process.
 fn ilc_worker(args: &IlcArgs) -> anyhow::Result<(cosim::master::FmuSlave, Vec<(String, String)>)> {
     let trajectory = super::ilc::trajectory(args.trajectory.as_deref())?;
-    let config = args.plant_config();
+    let config = args.plant_config()?;
     let fmu = fmi_import::Fmu::open(&args.fmu)
         .with_context(|| format!("cannot open FMU {}", args.fmu.display()))?;
     let records = run_records(&fmu, &config)?;

@@ -8,6 +8,7 @@
 //! completed trial exits with status 130.
 
 mod compare;
+mod drift;
 mod ilc;
 mod inspect;
 mod isolate;

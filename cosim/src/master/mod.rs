@@ -4,6 +4,7 @@
 //! inputs held constant over each communication step.
 
 pub mod arm;
+pub mod drift;
 mod error;
 pub mod fmu_slave;
 pub mod ilc;
@@ -17,9 +18,10 @@ pub mod sensitivity;
 pub mod simulate;
 
 pub use arm::{
-    arm_controller, arm_experiment, arm_experiment_with_law, arm_sensitivity_model, arm_slave,
-    run_records, ArmIlcConfig, Friction, FRICTION_PARAMETER,
+    arm_controller, arm_drift, arm_experiment, arm_experiment_with_law, arm_sensitivity_model,
+    arm_slave, run_records, ArmIlcConfig, Friction, FRICTION_PARAMETER,
 };
+pub use drift::{DriftKind, DriftSpec, ParameterDrift};
 pub use error::MasterError;
 pub use fmu_slave::{FmuSlave, Restart, SlaveSetup};
 pub use ilc::{IlcExperiment, RunSummary, TrialOutcome};
