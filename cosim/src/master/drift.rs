@@ -9,14 +9,15 @@
 //! - `walk:SIGMA`: p_i = p₁ (1 + SIGMA Σ_{m=2..i} z_m), a Gaussian random walk whose steps
 //!   have a standard deviation of SIGMA · p₁ (`walk:0.5%`).
 //!
-//! z_m of drift d (0-based, in the order given) is the standard normal number
-//! [`standard_normal`] draws at index m · D + d of a [`SplitMix64`] of the seed (D drifts): a
-//! trial's values depend only on the seed, the drifts and the trial number, so a resumed run
-//! drifts as an uninterrupted one.
+//! z_m of drift d (0-based, in the order given) is the standard normal number of index
+//! m · D + d (D drifts) drawn from a [`SplitMix64`] of the seed as the measurement noise draws
+//! its numbers (Box–Muller, [`super::noise`]): a trial's values depend only on the seed, the
+//! drifts and the trial number, so a resumed run drifts as an uninterrupted one.
 //!
 //! Under FMI 2.0 a parameter can be set only before initialization (variability `fixed`)
 //! or, `tunable`, also at communication points; TwoLinkArm's are `fixed`. So the new values
-//! take effect through [`Slave::set_restart_parameters`](super::Slave): the instance is
+//! take effect through
+//! [`Slave::set_restart_parameters`](super::Slave::set_restart_parameters): the instance is
 //! reset (`fmi2Reset`), set up with its parameters and the drifted values, and initialized
 //! at the start of each trial, which is correct for either variability.
 
