@@ -16,6 +16,7 @@ pub mod ilc;
 pub mod law;
 pub mod lifted;
 pub mod memory;
+pub mod noise_floor;
 pub mod norm_optimal;
 pub mod qfilter;
 pub mod record;

@@ -23,6 +23,10 @@
 //!   as the arm learns.
 //! - `decay`: the update gain γ_i = 1 / (1 + decay · (i − lower_at)) from trial `lower_at`
 //!   on (default 0: γ = 1), so noise on the measurement is averaged out instead of learnt.
+//! - `noise_decay`: the decay rate used instead in a trial whose measured error is at its
+//!   noise floor, rms(e) < 3 σ̂ with σ̂ the white noise estimated from the error's second
+//!   differences ([`crate::noise_floor`]; default 0.5). A noise-free trial is far from it
+//!   (ratio > 1000), so only noisy runs decay.
 //!
 //! The factorisation (Cholesky of GᵀG + rI, see [`crate::lifted`]) is made once per G and r
 //! and reused by every update. The memory records the feedforward G was last linearised about
@@ -32,6 +36,7 @@ use crate::error::{ControllerError, Result};
 use crate::law::LearningLaw;
 use crate::lifted::{causal_gram, cholesky, cholesky_solve, largest_eigenvalue};
 use crate::memory::TrialMemory;
+use crate::noise_floor::noise_floor_ratio;
 use crate::qfilter::QFilter;
 use crate::record::TrialRecord;
 use crate::trajectory::Trajectory;
@@ -121,11 +126,18 @@ pub struct NormOptimalSchedule {
     pub rebuild2: u64,
     /// Decay rate of the update gain from `lower_at` on (0: none).
     pub decay: f64,
+    /// Decay rate from `lower_at` on in trials whose measured error is at its noise floor
+    /// (when larger than `decay`).
+    pub noise_decay: f64,
 }
+
+/// rms(e) / σ̂ below which a trial's measured error is at its noise floor
+/// ([`crate::noise_floor::noise_floor_ratio`]).
+pub const NOISE_FLOOR_RATIO: f64 = 3.0;
 
 impl Default for NormOptimalSchedule {
     /// r = 1e-8 ‖G‖², lowered to 1e-10 ‖G‖² at trial 6, G rebuilt after trials 2 and 6, no
-    /// decay (measured in docs/learning.md).
+    /// decay but 0.5 at the noise floor (measured in docs/learning.md).
     fn default() -> Self {
         Self {
             r: 1e-8,
@@ -134,6 +146,7 @@ impl Default for NormOptimalSchedule {
             rebuild: 2,
             rebuild2: 6,
             decay: 0.0,
+            noise_decay: 0.5,
         }
     }
 }
@@ -157,8 +170,10 @@ impl NormOptimalSchedule {
                 );
             }
         }
-        if !(self.decay.is_finite() && self.decay >= 0.0) {
-            return bad("decay", self.decay.to_string(), "must be finite and ≥ 0");
+        for (name, decay) in [("decay", self.decay), ("noise_decay", self.noise_decay)] {
+            if !(decay.is_finite() && decay >= 0.0) {
+                return bad(name, decay.to_string(), "must be finite and ≥ 0");
+            }
         }
         if self.lower_at == 0 {
             return bad("lower_at", "0".into(), "trials are numbered from 1");
@@ -175,10 +190,15 @@ impl NormOptimalSchedule {
         }
     }
 
-    /// The update gain γ after `trial`.
-    pub fn gain_at(&self, trial: u64) -> f64 {
+    /// The update gain γ after `trial`, whose measured error is at its noise floor or not.
+    pub fn gain_at(&self, trial: u64, at_noise_floor: bool) -> f64 {
+        let decay = if at_noise_floor {
+            self.decay.max(self.noise_decay)
+        } else {
+            self.decay
+        };
         if trial >= self.lower_at {
-            1.0 / (1.0 + self.decay * (trial - self.lower_at) as f64)
+            1.0 / (1.0 + decay * (trial - self.lower_at) as f64)
         } else {
             1.0
         }
@@ -261,6 +281,7 @@ impl LearningLaw for NormOptimalLaw {
             ("rebuild".into(), s.rebuild.to_string()),
             ("rebuild2".into(), s.rebuild2.to_string()),
             ("decay".into(), s.decay.to_string()),
+            ("noise_decay".into(), s.noise_decay.to_string()),
         ])
     }
 
@@ -337,7 +358,8 @@ impl LearningLaw for NormOptimalLaw {
         let e = DVector::from_fn(n * steps, |i, _| record.error(i % n)[i / n + 1]);
         let mut delta = lin.g.matrix().tr_mul(&e);
         cholesky_solve(l, &mut delta);
-        let gain = self.schedule.gain_at(trial);
+        let at_floor = noise_floor_ratio(record) < NOISE_FLOOR_RATIO;
+        let gain = self.schedule.gain_at(trial, at_floor);
         let about = lin.g.about().to_vec();
         drop(state);
         for (j, v) in memory.feedforward_mut().iter_mut().enumerate() {
@@ -364,7 +386,25 @@ mod tests {
             ..Default::default()
         };
         assert_eq!((s.r_at(5), s.r_at(6), s.r_at(100)), (1e-8, 1e-10, 1e-10));
-        assert_eq!((s.gain_at(5), s.gain_at(6), s.gain_at(8)), (1.0, 1.0, 0.5));
+        assert_eq!(
+            (
+                s.gain_at(5, false),
+                s.gain_at(6, false),
+                s.gain_at(8, false)
+            ),
+            (1.0, 1.0, 0.5)
+        );
+        // At the noise floor the larger of decay and noise_decay (default 0.5) applies.
+        assert_eq!(s.gain_at(8, true), 0.5);
+        let noisy = NormOptimalSchedule {
+            decay: 0.0,
+            ..NormOptimalSchedule::default()
+        };
+        assert_eq!(
+            (noisy.gain_at(8, false), noisy.gain_at(8, true)),
+            (1.0, 0.5)
+        );
+        assert_eq!(noisy.gain_at(5, true), 1.0, "not before lower_at");
         assert!(s.rebuilds_at(1) && s.rebuilds_at(2) && s.rebuilds_at(6) && !s.rebuilds_at(3));
         let bad = NormOptimalSchedule {
             r: -1.0,

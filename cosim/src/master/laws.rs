@@ -177,13 +177,22 @@ impl Laws {
     }
 
     /// [`Laws::builtin`] plus `norm-optimal` ([`NormOptimalLaw`]), which takes the
-    /// parameters `r`, `r_late`, `lower_at`, `rebuild`, `rebuild2` and `decay` of its
+    /// parameters `r`, `r_late`, `lower_at`, `rebuild`, `rebuild2`, `decay` and
+    /// `noise_decay` of its
     /// [`NormOptimalSchedule`] (defaults: [`NormOptimalSchedule::default`]) and the
     /// settings' Q-filter. The master computes its sensitivity from a model FMU
     /// ([`super::sensitivity`]).
     fn with_norm_optimal(self) -> Self {
         self.register(NORM_OPTIMAL, |spec| {
-            spec.accept_only(&["r", "r_late", "lower_at", "rebuild", "rebuild2", "decay"])?;
+            spec.accept_only(&[
+                "r",
+                "r_late",
+                "lower_at",
+                "rebuild",
+                "rebuild2",
+                "decay",
+                "noise_decay",
+            ])?;
             let defaults = NormOptimalSchedule::default();
             let value =
                 |name: &str, default: f64| spec.params.get(name).copied().unwrap_or(default);
@@ -204,6 +213,7 @@ impl Laws {
                 rebuild: trial("rebuild", defaults.rebuild)?,
                 rebuild2: trial("rebuild2", defaults.rebuild2)?,
                 decay: value("decay", defaults.decay),
+                noise_decay: value("noise_decay", defaults.noise_decay),
             };
             let q_filter = spec
                 .settings
