@@ -1,6 +1,7 @@
 //! `cosim ilc --law norm-optimal` end to end on TwoLinkArm.fmu: a run resumed from its
 //! memory equals an uninterrupted one bit for bit (G rebuilt about the feedforward the
-//! memory records, r lowered on schedule); noise runs are reproducible by seed; the
+//! memory records, r lowered on schedule); noise runs are reproducible by seed, and the
+//! gain decays in them (only in them) once the error is at its noise floor; the
 //! exported controller replays the last trial in closed loop (examples/ilc_system.ssd,
 //! gauss-seidel); a law that needs a model refuses a model FMU that cannot save its state.
 //! Needs `ILCOSIM_FMU` (and `ILCOSIM_CONTROLLER_FMU` for the export); skipped with a printed
@@ -283,4 +284,41 @@ fn a_model_without_state_save_and_restore_is_refused_by_name() {
         stderr.contains("cannot get and set its state (canGetAndSetFMUstate is false)"),
         "{stderr}"
     );
+}
+
+#[test]
+fn the_gain_decays_only_at_the_noise_floor_and_a_noisy_run_resumes_bit_for_bit() {
+    let Some(fmu) = artifact("ILCOSIM_FMU") else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let trajectory = short_trajectory(dir.path());
+    // The decay starts at lower_at = 6: the update after trial 7 is the first decayed one.
+    let run = |name: &str, trials: &str, extra: &[&str]| {
+        let out = dir.path().join(name);
+        norm_optimal(&fmu, &trajectory, trials, &out, extra);
+        std::fs::read_to_string(out.join("summary.csv")).unwrap()
+    };
+    let off = ["--law-param", "noise_decay=0"];
+    // Without noise the error is smooth, far above any noise floor: noise_decay changes
+    // nothing, bit for bit.
+    assert_eq!(run("quiet", "9", &[]), run("quiet-off", "9", &off));
+    // With noise of 1e-4 rad the error is at its floor (measured rms ≈ 1.3 σ) from trial 3
+    // on: the gain decays.
+    let noise = ["--noise", "1e-4", "--noise-seed", "4"];
+    let noisy = run("noisy", "9", &noise);
+    let noisy_off = run("noisy-off", "9", &[&noise[..], &off].concat());
+    let lines = |t: &str| t.lines().map(str::to_owned).collect::<Vec<_>>();
+    let (a, b) = (lines(&noisy), lines(&noisy_off));
+    assert_eq!(a[..8], b[..8], "trials 1-7 run with the same gain");
+    assert_ne!(a[8], b[8], "trial 8 runs after a decayed update");
+    // The decision is taken from each trial alone, so a resume continues identically.
+    run("parts", "7", &noise);
+    let memory = dir.path().join("parts/memory.json");
+    let resumed = run(
+        "parts",
+        "9",
+        &[&noise[..], &["--memory", memory.to_str().unwrap()]].concat(),
+    );
+    assert_eq!(resumed, noisy);
 }
