@@ -304,3 +304,47 @@ fn create_removes_an_earlier_experiment() {
     let summary = std::fs::read_to_string(fresh.summary_path()).unwrap();
     assert_eq!(summary.lines().count(), 2, "{summary}");
 }
+
+#[test]
+fn a_summary_with_measured_and_parameter_columns_resumes_as_the_plain_one() {
+    let columns = SummaryColumns::errors(2)
+        .with_measured()
+        .with_parameters(vec!["joint1.fc".into()]);
+    let full = |t: u64| SummaryRow {
+        measured: Some(controller::TrialMetrics {
+            error_l1: 2.0 / t as f64,
+            error_max: 0.7,
+            error_rms: vec![0.3, 0.4],
+        }),
+        parameters: vec![2.0 + 0.02 * t as f64],
+        ..row(t)
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let mut results = ResultsDir::create(dir.path(), columns.clone()).unwrap();
+    for t in 1..=3 {
+        results.record_trial(full(t), None, &memory(t)).unwrap();
+    }
+    results.finish().unwrap();
+    // A kill inside row 3's measured columns; the memory is at trial 2.
+    memory(2).save(&results.memory_path()).unwrap();
+    let summary = results.summary_path();
+    let whole = std::fs::read_to_string(&summary).unwrap();
+    let cut = whole.rfind(",0.7,").unwrap();
+    std::fs::write(&summary, &whole[..cut]).unwrap();
+    let memory_path = results.memory_path();
+    let (m, point) = ResultsDir::resume_point(dir.path(), &columns, &memory_path).unwrap();
+    assert_eq!(m.trials(), 2);
+    let mut resumed = ResultsDir::resume(dir.path(), point).unwrap();
+    assert_eq!(
+        resumed.rows(),
+        &[full(1), full(2)],
+        "read back, parameters and all"
+    );
+    resumed.record_trial(full(3), None, &memory(3)).unwrap();
+    resumed.finish().unwrap();
+    assert_eq!(std::fs::read_to_string(&summary).unwrap(), whole);
+    // The plain columns are another summary.
+    let plain = SummaryColumns::errors(2);
+    let err = ResultsDir::resume_point(dir.path(), &plain, &memory_path).unwrap_err();
+    assert!(err.to_string().contains("line 1: header is"), "{err}");
+}
