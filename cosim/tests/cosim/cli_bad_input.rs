@@ -31,14 +31,10 @@ fn fails_naming(args: &[&str], cwd: &Path, wanted: &[&str]) {
     }
 }
 
+/// The plant FMU of `cargo xtask test` (`ILCOSIM_FMU`), or `None` after saying why the
+/// test is skipped.
 fn fmu() -> Option<PathBuf> {
-    match std::env::var_os("ILCOSIM_FMU") {
-        Some(p) if !p.is_empty() => Some(PathBuf::from(p)),
-        _ => {
-            eprintln!("skipping the FMU cases: ILCOSIM_FMU is not set (cargo xtask test sets it)");
-            None
-        }
-    }
+    test_support::fmu_or_skip(module_path!())
 }
 
 /// A Model-Exchange-only FMU (modelDescription.xml without a CoSimulation element).

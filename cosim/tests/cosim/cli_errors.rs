@@ -42,14 +42,10 @@ fn rejected(args: &[&str], cwd: &Path, code: i32, wanted: &[&str]) {
     }
 }
 
+/// The plant FMU of `cargo xtask test` (`ILCOSIM_FMU`), or `None` after saying why the
+/// test is skipped.
 fn fmu() -> Option<PathBuf> {
-    match std::env::var_os("ILCOSIM_FMU") {
-        Some(p) if !p.is_empty() => Some(PathBuf::from(p)),
-        _ => {
-            println!("skipping the FMU cases: ILCOSIM_FMU is not set (cargo xtask test sets it)");
-            None
-        }
-    }
+    test_support::fmu_or_skip(module_path!())
 }
 
 #[test]

@@ -36,3 +36,19 @@ pub fn within(limit: Duration, command: &mut Command) -> (Output, Duration) {
     let elapsed = started.elapsed();
     (child.wait_with_output().unwrap(), elapsed)
 }
+
+/// `dir/short.csv`: the paper's q_d over 0.25 s, sampled every 10 ms (short trials keep a
+/// norm-optimal G small).
+pub fn short_trajectory(dir: &std::path::Path) -> std::path::PathBuf {
+    let path = dir.join("short.csv");
+    let paper = controller::PaperTrajectory::new();
+    let (mut q, mut dq, mut ddq) = ([0.0; 2], [0.0; 2], [0.0; 2]);
+    let mut text = String::from("time,q1,q2\n");
+    for i in 0..=25 {
+        let t = i as f64 * 0.01;
+        controller::Trajectory::eval(&paper, t, &mut q, &mut dq, &mut ddq);
+        text += &format!("{t:?},{:?},{:?}\n", q[0], q[1]);
+    }
+    std::fs::write(&path, text).unwrap();
+    path
+}

@@ -4,37 +4,17 @@
 //! one bit for bit. The paper's law on a 0.25 s trajectory keeps the runs short. Needs
 //! `ILCOSIM_FMU`; skipped without it.
 
-use controller::{PaperTrajectory, Trajectory};
+use crate::cosim_cli::short_trajectory;
 use result_files::summary::read_summary;
 use result_files::SummaryRow;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output};
-
-fn fmu() -> Option<PathBuf> {
-    match std::env::var_os("ILCOSIM_FMU") {
-        Some(p) if !p.is_empty() => Some(PathBuf::from(p)),
-        _ => {
-            eprintln!("skipping: ILCOSIM_FMU is not set (cargo xtask test sets it)");
-            None
-        }
-    }
-}
+use test_support::artifacts::fmu_or_skip;
 
 /// `cosim ilc --friction coulomb-viscous` on the paper's q_d over 0.25 s for `trials` into
 /// `dir/out`, with `extra` arguments.
 fn ilc(fmu: &Path, dir: &Path, trials: &str, out: &str, extra: &[&str]) -> Output {
-    let trajectory = dir.join("short.csv");
-    if !trajectory.exists() {
-        let paper = PaperTrajectory::new();
-        let (mut q, mut dq, mut ddq) = ([0.0; 2], [0.0; 2], [0.0; 2]);
-        let mut text = String::from("time,q1,q2\n");
-        for i in 0..=25 {
-            let t = i as f64 * 0.01;
-            paper.eval(t, &mut q, &mut dq, &mut ddq);
-            text += &format!("{t:?},{:?},{:?}\n", q[0], q[1]);
-        }
-        std::fs::write(&trajectory, text).unwrap();
-    }
+    let trajectory = short_trajectory(dir);
     Command::new(env!("CARGO_BIN_EXE_cosim"))
         .args(["ilc", "--fmu", fmu.to_str().unwrap(), "--trials", trials])
         .args(["--trajectory", trajectory.to_str().unwrap()])
@@ -65,7 +45,7 @@ const DRIFT: [&str; 4] = [
 
 #[test]
 fn each_trial_runs_the_plant_with_that_trials_drifted_parameters() {
-    let Some(fmu) = fmu() else {
+    let Some(fmu) = fmu_or_skip(module_path!()) else {
         return;
     };
     let dir = tempfile::tempdir().unwrap();
@@ -132,7 +112,7 @@ fn each_trial_runs_the_plant_with_that_trials_drifted_parameters() {
 
 #[test]
 fn a_drifting_run_repeats_by_seed_and_resumes_bit_for_bit() {
-    let Some(fmu) = fmu() else {
+    let Some(fmu) = fmu_or_skip(module_path!()) else {
         return;
     };
     let dir = tempfile::tempdir().unwrap();
@@ -166,7 +146,7 @@ fn a_drifting_run_repeats_by_seed_and_resumes_bit_for_bit() {
 
 #[test]
 fn a_drift_needs_a_reset_restart_and_a_real_parameter() {
-    let Some(fmu) = fmu() else {
+    let Some(fmu) = fmu_or_skip(module_path!()) else {
         return;
     };
     let dir = tempfile::tempdir().unwrap();

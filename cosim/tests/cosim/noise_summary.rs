@@ -3,40 +3,16 @@
 //! and a resumed noise run equals an uninterrupted one bit for bit. The paper's law on a
 //! 0.25 s trajectory keeps the runs short. Needs `ILCOSIM_FMU`; skipped without it.
 
-use controller::{PaperTrajectory, Trajectory};
+use crate::cosim_cli::short_trajectory;
 use result_files::summary::read_summary;
 use result_files::SummaryRow;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
+use test_support::artifacts::fmu_or_skip;
 
 /// Communication step and samples per joint of the trials (0.25 s at 1 ms: k = 0..=250).
 const H: f64 = 1e-3;
 const SAMPLES: f64 = 251.0;
-
-fn fmu() -> Option<PathBuf> {
-    match std::env::var_os("ILCOSIM_FMU") {
-        Some(p) if !p.is_empty() => Some(PathBuf::from(p)),
-        _ => {
-            eprintln!("skipping: ILCOSIM_FMU is not set (cargo xtask test sets it)");
-            None
-        }
-    }
-}
-
-/// The paper's q_d over 0.25 s, sampled every 10 ms.
-fn short_trajectory(dir: &Path) -> PathBuf {
-    let path = dir.join("short.csv");
-    let paper = PaperTrajectory::new();
-    let (mut q, mut dq, mut ddq) = ([0.0; 2], [0.0; 2], [0.0; 2]);
-    let mut text = String::from("time,q1,q2\n");
-    for i in 0..=25 {
-        let t = i as f64 * 0.01;
-        paper.eval(t, &mut q, &mut dq, &mut ddq);
-        text += &format!("{t:?},{:?},{:?}\n", q[0], q[1]);
-    }
-    std::fs::write(&path, text).unwrap();
-    path
-}
 
 /// `cosim ilc` (the paper's law) on the short trajectory for `trials` into `out`, with
 /// `extra` arguments; the summary rows.
@@ -60,7 +36,7 @@ fn ilc(fmu: &Path, dir: &Path, trials: &str, out: &str, extra: &[&str]) -> Vec<S
 
 #[test]
 fn the_summary_keeps_the_true_error_and_adds_the_measured_one() {
-    let Some(fmu) = fmu() else {
+    let Some(fmu) = fmu_or_skip(module_path!()) else {
         return;
     };
     let dir = tempfile::tempdir().unwrap();
@@ -131,7 +107,7 @@ fn the_summary_keeps_the_true_error_and_adds_the_measured_one() {
 
 #[test]
 fn a_resumed_noise_run_equals_an_uninterrupted_one_bit_for_bit() {
-    let Some(fmu) = fmu() else {
+    let Some(fmu) = fmu_or_skip(module_path!()) else {
         return;
     };
     let dir = tempfile::tempdir().unwrap();

@@ -7,6 +7,7 @@
 //! Needs `ILCOSIM_FMU` (and `ILCOSIM_CONTROLLER_FMU` for the export); skipped with a printed
 //! reason without them.
 
+use crate::cosim_cli::short_trajectory;
 use controller::{PaperTrajectory, Trajectory};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -32,21 +33,6 @@ fn cosim(args: &[&str]) -> Output {
         String::from_utf8_lossy(&out.stderr)
     );
     out
-}
-
-/// The paper's q_d over 0.25 s (sampled every 10 ms): a short trial keeps G small.
-fn short_trajectory(dir: &Path) -> PathBuf {
-    let path = dir.join("short.csv");
-    let paper = PaperTrajectory::new();
-    let (mut q, mut dq, mut ddq) = ([0.0; 2], [0.0; 2], [0.0; 2]);
-    let mut text = String::from("time,q1,q2\n");
-    for i in 0..=25 {
-        let t = i as f64 * 0.01;
-        paper.eval(t, &mut q, &mut dq, &mut ddq);
-        text += &format!("{t:?},{:?},{:?}\n", q[0], q[1]);
-    }
-    std::fs::write(&path, text).unwrap();
-    path
 }
 
 fn s(p: &Path) -> &str {

@@ -12,8 +12,8 @@ use cosim::master::{
 };
 use fmi_import::Fmu;
 use nalgebra::{DMatrix, Matrix2, Matrix4, Vector4};
-use std::path::PathBuf;
 use std::sync::Arc;
+use test_support::artifacts::fmu_or_skip;
 
 const H: f64 = 1e-3;
 const Q0: [f64; 2] = [0.3, 0.5];
@@ -21,16 +21,6 @@ const M1: f64 = 6.0;
 const M2: f64 = 4.0;
 const L1: f64 = 0.4;
 const L2: f64 = 0.4;
-
-fn fmu() -> Option<PathBuf> {
-    match std::env::var_os("ILCOSIM_FMU") {
-        Some(p) if !p.is_empty() => Some(PathBuf::from(p)),
-        _ => {
-            eprintln!("skipping: ILCOSIM_FMU is not set (cargo xtask test sets it)");
-            None
-        }
-    }
-}
 
 /// q_d ≡ Q0 for 0.2 s.
 fn fixed_point(dir: &std::path::Path) -> Arc<dyn Trajectory> {
@@ -99,7 +89,9 @@ fn analytic(steps: usize, kp: &[f64], kv: &[f64]) -> DMatrix<f64> {
 
 #[test]
 fn finite_differences_match_the_analytic_sensitivity_at_a_fixed_point() {
-    let Some(path) = fmu() else { return };
+    let Some(path) = fmu_or_skip(module_path!()) else {
+        return;
+    };
     let fmu = Fmu::open(&path).unwrap();
     let dir = tempfile::tempdir().unwrap();
     let trajectory = fixed_point(dir.path());

@@ -15,14 +15,10 @@ use std::process::{Command, Stdio};
 pub const GRID: usize = 1001;
 
 /// The plant FMU from `ILCOSIM_FMU`, or `None` (printing why the test is skipped).
+/// The plant FMU of `cargo xtask test` (`ILCOSIM_FMU`), or `None` after saying why the
+/// test is skipped.
 pub fn fmu() -> Option<PathBuf> {
-    match std::env::var_os("ILCOSIM_FMU") {
-        Some(p) if !p.is_empty() => Some(PathBuf::from(p)),
-        _ => {
-            println!("skipping: ILCOSIM_FMU is not set (cargo xtask test sets it)");
-            None
-        }
-    }
+    test_support::fmu_or_skip(module_path!())
 }
 
 /// `cosim ilc --friction stribeck --trials TRIALS` with `extra` arguments into `out`,
