@@ -6,12 +6,7 @@ use std::path::{Path, PathBuf};
 
 /// TwoLinkArm.fmu: `ILCOSIM_FMU`, else `target/fmu/TwoLinkArm.fmu`.
 pub fn fmu_path() -> PathBuf {
-    std::env::var_os("ILCOSIM_FMU")
-        .filter(|p| !p.is_empty())
-        .map(PathBuf::from)
-        .unwrap_or_else(|| {
-            Path::new(env!("CARGO_MANIFEST_DIR")).join("../target/fmu/TwoLinkArm.fmu")
-        })
+    test_support::artifacts::two_link_arm_path()
 }
 
 /// The results directory: `ILCOSIM_BENCH_OUT`, else `target/bench` (created).

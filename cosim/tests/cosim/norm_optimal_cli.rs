@@ -9,18 +9,9 @@
 
 use crate::cosim_cli::short_trajectory;
 use controller::{PaperTrajectory, Trajectory};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output};
-
-fn artifact(variable: &str) -> Option<PathBuf> {
-    match std::env::var_os(variable) {
-        Some(p) if !p.is_empty() => Some(PathBuf::from(p)),
-        _ => {
-            eprintln!("skipping: {variable} is not set (cargo xtask test sets it)");
-            None
-        }
-    }
-}
+use test_support::artifacts::{controller_fmu_or_skip, fmu_or_skip};
 
 fn cosim(args: &[&str]) -> Output {
     let out = Command::new(env!("CARGO_BIN_EXE_cosim"))
@@ -57,7 +48,7 @@ fn norm_optimal(fmu: &Path, trajectory: &Path, trials: &str, out: &Path, extra: 
 
 #[test]
 fn a_resumed_run_equals_an_uninterrupted_one_bit_for_bit() {
-    let Some(fmu) = artifact("ILCOSIM_FMU") else {
+    let Some(fmu) = fmu_or_skip(module_path!()) else {
         return;
     };
     let dir = tempfile::tempdir().unwrap();
@@ -107,7 +98,7 @@ fn a_resumed_run_equals_an_uninterrupted_one_bit_for_bit() {
 
 #[test]
 fn noise_runs_are_reproducible_by_seed() {
-    let Some(fmu) = artifact("ILCOSIM_FMU") else {
+    let Some(fmu) = fmu_or_skip(module_path!()) else {
         return;
     };
     let dir = tempfile::tempdir().unwrap();
@@ -125,8 +116,10 @@ fn noise_runs_are_reproducible_by_seed() {
 
 #[test]
 fn the_exported_controller_replays_the_last_norm_optimal_trial() {
-    let (Some(fmu), Some(template)) = (artifact("ILCOSIM_FMU"), artifact("ILCOSIM_CONTROLLER_FMU"))
-    else {
+    let (Some(fmu), Some(template)) = (
+        fmu_or_skip(module_path!()),
+        controller_fmu_or_skip(module_path!()),
+    ) else {
         return;
     };
     let dir = tempfile::tempdir().unwrap();
@@ -217,7 +210,7 @@ fn the_exported_controller_replays_the_last_norm_optimal_trial() {
 
 #[test]
 fn a_model_without_state_save_and_restore_is_refused_by_name() {
-    let Some(fmu) = artifact("ILCOSIM_FMU") else {
+    let Some(fmu) = fmu_or_skip(module_path!()) else {
         return;
     };
     let dir = tempfile::tempdir().unwrap();
@@ -274,7 +267,7 @@ fn a_model_without_state_save_and_restore_is_refused_by_name() {
 
 #[test]
 fn the_gain_decays_only_at_the_noise_floor_and_a_noisy_run_resumes_bit_for_bit() {
-    let Some(fmu) = artifact("ILCOSIM_FMU") else {
+    let Some(fmu) = fmu_or_skip(module_path!()) else {
         return;
     };
     let dir = tempfile::tempdir().unwrap();

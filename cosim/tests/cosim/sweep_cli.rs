@@ -14,21 +14,7 @@ use std::process::{Command, Output};
 use std::time::Duration;
 
 fn fmu(test: &str) -> Option<PathBuf> {
-    let path = std::env::var_os("ILCOSIM_FMU")
-        .filter(|p| !p.is_empty())
-        .map(PathBuf::from)
-        .unwrap_or_else(|| {
-            Path::new(env!("CARGO_MANIFEST_DIR")).join("../target/fmu/TwoLinkArm.fmu")
-        });
-    if path.is_file() {
-        Some(path)
-    } else {
-        println!(
-            "skipping {test}: {} does not exist (cargo xtask fmu, or set ILCOSIM_FMU)",
-            path.display()
-        );
-        None
-    }
+    test_support::artifacts::two_link_arm(test)
 }
 
 fn cosim(args: &[&str]) -> Output {

@@ -11,25 +11,12 @@ use cosim::master::{arm_experiment, ArmIlcConfig, Friction, LawError, Laws, Rest
 use cosim::sweep::{run_sweep, SweepPlan, SweepRun};
 use fmi_import::Fmu;
 use param_sweep::{Design, ParamSpec, SetOutcome, Shard, SweepRow};
-use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 
 /// TwoLinkArm.fmu, or `None` with the reason printed.
 fn fmu(test: &str) -> Option<Fmu> {
-    let path = std::env::var_os("ILCOSIM_FMU")
-        .filter(|p| !p.is_empty())
-        .map(PathBuf::from)
-        .unwrap_or_else(|| {
-            Path::new(env!("CARGO_MANIFEST_DIR")).join("../target/fmu/TwoLinkArm.fmu")
-        });
-    if !path.is_file() {
-        println!(
-            "skipping {test}: {} does not exist (cargo xtask fmu, or set ILCOSIM_FMU)",
-            path.display()
-        );
-        return None;
-    }
+    let path = test_support::artifacts::two_link_arm(test)?;
     Some(Fmu::open(&path).unwrap())
 }
 

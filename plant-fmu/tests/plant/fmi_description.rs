@@ -87,22 +87,7 @@ fn the_interface_contract_holds() {
         Some(StartValue::Enumeration(1))
     );
     for j in [1, 2] {
-        for field in [
-            "fc",
-            "fv",
-            "alpha0",
-            "alpha1",
-            "alpha2",
-            "beta1",
-            "beta2",
-            "alpha0_neg",
-            "alpha1_neg",
-            "alpha2_neg",
-            "sigma0",
-            "sigma1",
-            "fs",
-            "vs",
-        ] {
+        for field in crate::physics_api::JOINT_FIELDS {
             let name = format!("joint{j}.{field}");
             let v = md
                 .variable(&name)

@@ -54,7 +54,8 @@ fn with(cfg: PlantConfig, name: &str, value: f64) -> PlantConfig {
     c
 }
 
-const JOINT_FIELDS: [&str; 14] = [
+/// The per-joint friction parameters, as `joint<j>.<field>` names them.
+pub(crate) const JOINT_FIELDS: [&str; 14] = [
     "fc",
     "fv",
     "alpha0",
