@@ -50,9 +50,24 @@ pub struct TrialMemory {
     /// [`crate::LearningLaw::linearise_about`]), so that a resume rebuilds the same model.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     linearised_about: Option<Vec<Vec<f64>>>,
-    /// [`TrialMemory::digest`] of the content, written by [`TrialMemory::to_json`] and
-    /// checked by [`TrialMemory::load`]; never kept in memory (`None` once loaded).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+}
+
+/// A memory as [`TrialMemory::to_json`] writes it: its fields, then its
+/// [`TrialMemory::digest`].
+#[derive(Serialize)]
+struct Stamped<'a> {
+    #[serde(flatten)]
+    memory: &'a TrialMemory,
+    digest: String,
+}
+
+/// A memory as [`TrialMemory::load`] reads it: the digest is absent from a memory written
+/// by hand.
+#[derive(Deserialize)]
+struct Stored {
+    #[serde(flatten)]
+    memory: TrialMemory,
+    #[serde(default)]
     digest: Option<String>,
 }
 
@@ -67,7 +82,6 @@ impl TrialMemory {
             settings,
             feedforward: vec![vec![0.0; samples]; n_joints],
             linearised_about: None,
-            digest: None,
         };
         memory.validate()?;
         Ok(memory)
@@ -229,9 +243,9 @@ impl TrialMemory {
     /// [`TrialMemory::load`] reads it. Errors if a value is not finite.
     pub fn to_json(&self) -> Result<Vec<u8>> {
         self.validate()?;
-        let stamped = Self {
-            digest: Some(self.digest()),
-            ..self.clone()
+        let stamped = Stamped {
+            memory: self,
+            digest: self.digest(),
         };
         let mut json = serde_json::to_vec_pretty(&stamped).expect("a validated memory serializes");
         json.push(b'\n');
@@ -244,11 +258,7 @@ impl TrialMemory {
     /// has the digest of the one saved exactly when no value was changed. It notices edits
     /// and damage; it is not a signature (anyone can compute it).
     pub fn digest(&self) -> String {
-        let content = Self {
-            digest: None,
-            ..self.clone()
-        };
-        let json = serde_json::to_vec(&content).expect("a validated memory serializes");
+        let json = serde_json::to_vec(self).expect("a validated memory serializes");
         let hash = json.iter().fold(0xcbf2_9ce4_8422_2325_u64, |h, &b| {
             (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
         });
@@ -273,7 +283,7 @@ impl TrialMemory {
                     }
                 }
             })?;
-        let mut memory: Self =
+        let Stored { memory, digest } =
             serde_json::from_str(&text).map_err(|source| ControllerError::MemoryJson {
                 path: path.to_owned(),
                 source,
@@ -285,7 +295,7 @@ impl TrialMemory {
             },
             other => other,
         })?;
-        if let Some(stored) = memory.digest.take() {
+        if let Some(stored) = digest {
             let computed = memory.digest();
             if stored != computed {
                 return Err(ControllerError::MemoryEdited {
