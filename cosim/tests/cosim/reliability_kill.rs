@@ -32,17 +32,26 @@ fn repeated_sigkills_lose_no_trial_and_corrupt_no_file() {
     let whole_run = started.elapsed();
 
     let killed = dir.path().join("killed");
-    // A fixed linear congruential sequence of kill delays between 5 ms and 5 ms + 1/4 of the
-    // uninterrupted run's time after the start of each process (relative, so that the kills
-    // spread over the run on a fast or a loaded machine): before the first trial, inside
-    // trials and inside the writes that follow a trial.
+    // The kills alternate between two schedules from a fixed linear congruential sequence.
+    // Even kills wait until the summary has 1 to 3 rows more than the last kill left, then a
+    // further 0 to 1 ms, so that they fall among the trials however fast the machine runs
+    // them (the trials are a small part of a run: start-up and the plots at the end take
+    // most of it). Odd kills come 5 ms + up to 1/4 of the uninterrupted run's time after the
+    // start of the process (relative, so that they spread over the run on a fast or a loaded
+    // machine): before the first trial, inside trials and inside the writes that follow one.
     let mut random = Lcg(0x9e37_79b9_7f4a_7c15);
-    let mut progress = Vec::new();
+    let mut progress: Vec<u64> = Vec::new();
     for kill in 0..KILLS {
-        let fraction = random.below(1000) as f64 / 4000.0;
-        let delay = Duration::from_millis(5) + whole_run.mul_f64(fraction);
         let mut child = ilc(&fmu, &killed, TRIALS, &[]).spawn().unwrap();
-        std::thread::sleep(delay);
+        let before = progress.last().copied().unwrap_or(0);
+        let rows = before + 1 + random.below(3);
+        if kill % 2 == 0 && rows < TRIALS {
+            wait_for_rows(&mut child, &killed.join("summary.csv"), rows);
+            std::thread::sleep(Duration::from_micros(random.below(1000)));
+        } else {
+            let fraction = random.below(1000) as f64 / 4000.0;
+            std::thread::sleep(Duration::from_millis(5) + whole_run.mul_f64(fraction));
+        }
         let finished = child.try_wait().unwrap();
         if finished.is_none() {
             child.kill().unwrap();
@@ -70,4 +79,24 @@ fn repeated_sigkills_lose_no_trial_and_corrupt_no_file() {
         "no kill fell between the first and the last trial: {progress:?}"
     );
     assert_same_results(&whole, &killed, &format!("kills left {progress:?}"));
+}
+
+/// Waits until `summary` has at least `rows` whole rows (lines after the header) or `child`
+/// has ended, polling every 0.1 ms; fails the test after 60 s.
+fn wait_for_rows(child: &mut std::process::Child, summary: &std::path::Path, rows: u64) {
+    let started = Instant::now();
+    loop {
+        let lines = std::fs::read(summary)
+            .map(|bytes| bytes.iter().filter(|&&b| b == b'\n').count() as u64)
+            .unwrap_or(0);
+        if lines > rows || child.try_wait().unwrap().is_some() {
+            return;
+        }
+        assert!(
+            started.elapsed() < Duration::from_secs(60),
+            "{} did not reach {rows} rows in 60 s",
+            summary.display()
+        );
+        std::thread::sleep(Duration::from_micros(100));
+    }
 }
