@@ -5,14 +5,16 @@
 //! Text needs a TrueType font, loaded from [`FONT_PATH`] (Debian package `fonts-dejavu-core`)
 //! and registered with plotters as `sans-serif`. Without it the plots are drawn without any
 //! text (no captions, tick labels or legends) and a warning is logged once; plotting never
-//! fails for want of a font. Each PNG is rendered to a temporary file in the target directory
-//! and renamed over the target, so a reader never sees a half-written image.
+//! fails for want of a font. Each PNG is drawn in memory, encoded with the `png` crate and
+//! written atomically, so a reader never sees a half-written image.
 
 use super::summary::SummaryRow;
 use super::trial_csv::TrialSeries;
+use atomic_write::Flush;
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use std::path::{Path, PathBuf};
+use std::io::{self, Write};
+use std::path::Path;
 use std::sync::OnceLock;
 
 /// The TrueType font used for all text in plots.
@@ -295,35 +297,38 @@ pub fn bounds(values: impl Iterator<Item = f64>) -> (f64, f64) {
     }
 }
 
-/// Draws with `draw` on a white canvas rendered to a temporary PNG next to `path`, then
-/// renames it over `path`.
+/// Draws with `draw` on a white canvas in memory and writes it to `path` as a PNG
+/// (atomically: a reader never sees a half-written image).
 pub fn render(
     path: &Path,
     draw: impl FnOnce(&DrawingArea<BitMapBackend<'_>, Shift>) -> Result<(), String>,
 ) -> Result<(), String> {
-    let tmp = temporary_sibling(path)?;
-    let result = (|| {
-        let root = BitMapBackend::new(&tmp, SIZE).into_drawing_area();
+    let (width, height) = SIZE;
+    let mut pixels = vec![0u8; 3 * width as usize * height as usize];
+    let drawn = (|| {
+        let root = BitMapBackend::with_buffer(&mut pixels, SIZE).into_drawing_area();
         root.fill(&WHITE).map_err(|e| e.to_string())?;
         draw(&root)?;
         root.present().map_err(|e| e.to_string())
-    })()
-    .and_then(|()| std::fs::rename(&tmp, path).map_err(|e| e.to_string()));
-    if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(format!("cannot write plot {}: {e}", path.display()));
-    }
-    Ok(())
+    })();
+    drawn
+        .and_then(|()| {
+            atomic_write::write_atomically_with(path, Flush::PageCache, |out| {
+                encode_png(out, &pixels, SIZE)
+            })
+            .map_err(|e| e.source.to_string())
+        })
+        .map_err(|e| format!("cannot write plot {}: {e}", path.display()))
 }
 
-/// `.<name>.tmp-<pid>.png` in the directory of `path` (the extension tells plotters the
-/// image format).
-fn temporary_sibling(path: &Path) -> Result<PathBuf, String> {
-    let name = path
-        .file_stem()
-        .ok_or_else(|| format!("plot path {} has no file name", path.display()))?;
-    let tmp = format!(".{}.tmp-{}.png", name.to_string_lossy(), std::process::id());
-    Ok(path.with_file_name(tmp))
+/// Writes the 8-bit RGB `pixels` of an image of `size` (width, height) as a PNG.
+fn encode_png(out: &mut dyn Write, pixels: &[u8], size: (u32, u32)) -> io::Result<()> {
+    let mut encoder = png::Encoder::new(out, size.0, size.1);
+    encoder.set_color(png::ColorType::Rgb);
+    encoder.set_depth(png::BitDepth::Eight);
+    let mut writer = encoder.write_header().map_err(io::Error::other)?;
+    writer.write_image_data(pixels).map_err(io::Error::other)?;
+    writer.finish().map_err(io::Error::other)
 }
 
 #[cfg(test)]
@@ -345,6 +350,25 @@ mod tests {
 
     fn is_png(path: &Path) -> bool {
         std::fs::read(path).is_ok_and(|b| b.starts_with(b"\x89PNG\r\n\x1a\n") && b.len() > 1000)
+    }
+
+    /// The share of pixels of the PNG at `path` that are not white, after checking that it
+    /// decodes as an 8-bit RGB image of [`SIZE`].
+    fn inked_share(path: &Path) -> f64 {
+        let file = std::io::BufReader::new(std::fs::File::open(path).unwrap());
+        let mut reader = png::Decoder::new(file).read_info().unwrap();
+        let mut pixels = vec![0; reader.output_buffer_size()];
+        let info = reader.next_frame(&mut pixels).unwrap();
+        assert_eq!((info.width, info.height), SIZE, "{}", path.display());
+        assert_eq!(
+            (info.color_type, info.bit_depth),
+            (png::ColorType::Rgb, png::BitDepth::Eight)
+        );
+        let inked = pixels[..info.buffer_size()]
+            .chunks_exact(3)
+            .filter(|p| *p != [255, 255, 255])
+            .count();
+        inked as f64 / f64::from(SIZE.0 * SIZE.1)
     }
 
     #[test]
@@ -369,6 +393,14 @@ mod tests {
         plot_trial_samples(&inputs, &samples, TrialSignal::Torque, "inputs").unwrap();
         for p in [&curve, &errors, &inputs] {
             assert!(is_png(p), "{} is not a PNG", p.display());
+            // Axes, grid and curves cover a few per cent of the canvas; a blank (all white)
+            // or unfilled (all black) canvas fails.
+            let share = inked_share(p);
+            assert!(
+                (0.005..0.5).contains(&share),
+                "{}: {share} of the pixels are not white",
+                p.display()
+            );
         }
         let names: Vec<_> = std::fs::read_dir(dir.path())
             .unwrap()
