@@ -9,6 +9,9 @@
 //!   algorithm runs on it unchanged. Calls without an answer are queued and sent with the
 //!   next that has one: a communication step is one write each way.
 //! - [`WorkerChannel`] (`worker`): the child's side, which serves any `EndingSlave`.
+//! - [`IsolatedService`] and [`ServiceChannel`] (`service`): the same child process
+//!   answering requests of one kind, a vector of f64 for a vector of f64 (norm-optimal
+//!   ILC's model: a feedforward in, its sensitivity out).
 //! - `protocol`: the messages; `child`: the worker process (its process group, its death with
 //!   the master, its `TMPDIR`); `pipe`: reads that retry briefly, then wait, until a deadline;
 //!   `progress`: the call the worker is in, shared with the master.
@@ -33,8 +36,10 @@ mod pipe;
 mod progress;
 mod protocol;
 mod proxy;
+mod service;
 mod worker;
 
 pub use protocol::Greeting;
 pub use proxy::{IsolateError, IsolatedSlave, Isolation};
+pub use service::{IsolatedService, ServiceChannel};
 pub use worker::WorkerChannel;
