@@ -19,8 +19,8 @@ use controller::{CsvTrajectory, IlcSettings, PaperTrajectory, Trajectory, TrialM
 use cosim::export::ControllerExport;
 use cosim::master::{
     arm_controller, arm_sensitivity_model, arm_slave, run_records, set_law_param, ArmIlcConfig,
-    Difference, EndingSlave, FiniteDifference, Friction, IlcExperiment, LawSpec, Laws,
-    MeasurementNoise, Restart, TrialOutcome,
+    Difference, EndingSlave, FiniteDifference, Friction, IlcExperiment, LawSpec, Laws, Linearise,
+    MeasurementNoise, Restart, SensitivityModel, TrialOutcome,
 };
 use cosim::sweep::Target;
 use fmi_import::Fmu;
@@ -151,13 +151,79 @@ impl IlcArgs {
     /// step, restart), what an isolated plant's worker sets its instance up with; the
     /// controller settings, which the plant does not use, are the paper's.
     pub(super) fn plant_config(&self) -> anyhow::Result<ArmIlcConfig> {
+        self.config(IlcSettings::paper())
+    }
+
+    /// The experiment's configuration with the controller settings `settings`.
+    fn config(&self, settings: IlcSettings) -> anyhow::Result<ArmIlcConfig> {
         Ok(ArmIlcConfig {
             friction: self.friction.clone(),
             parameters: self.params.clone(),
-            settings: IlcSettings::paper(),
+            settings,
             step: self.step,
             restart: self.drift.restart(self.restart)?,
         })
+    }
+
+    /// The controller settings for `n` joints: the paper's with --q-filter, each --gain
+    /// and each --law-param.
+    fn settings(&self, n: usize) -> anyhow::Result<IlcSettings> {
+        let mut settings = IlcSettings {
+            q_filter_hz: self.q_filter,
+            ..IlcSettings::paper()
+        };
+        for (name, value) in &self.gains {
+            let target = Target::resolve_controller(name, n)
+                .map_err(|e| anyhow::anyhow!("--gain {name}: {e}"))?;
+            let mut ignored = Vec::new();
+            target.apply(*value, &mut settings, &mut ignored);
+        }
+        for (name, value) in &self.law_params {
+            set_law_param(&mut settings, name, *value);
+        }
+        Ok(settings)
+    }
+
+    /// How the model's G is differenced: --fd-delta, --fd-difference, --workers.
+    fn finite_difference(&self) -> FiniteDifference {
+        FiniteDifference {
+            delta: self.fd_delta,
+            difference: self.fd_difference,
+            workers: self
+                .workers
+                .map_or(FiniteDifference::default().workers, |w| w as usize),
+        }
+    }
+
+    /// The model FMU of a model-based law: --model-fmu (true: the model's own), else the
+    /// plant's.
+    pub(super) fn model_fmu(&self) -> (&Path, bool) {
+        match &self.model_fmu {
+            Some(path) => (path, true),
+            None => (&self.fmu, false),
+        }
+    }
+
+    /// The model of a model-based law as this process differentiates it: the model FMU
+    /// (`plant` when it is the plant's and this process opened it) set up like the plant,
+    /// then --model-param; with what the memory records of it ([`model_records`]).
+    pub(super) fn sensitivity_model(
+        &self,
+        plant: Option<&Fmu>,
+        trajectory: Arc<dyn Trajectory>,
+    ) -> anyhow::Result<(SensitivityModel, Vec<(String, String)>)> {
+        let (path, own) = self.model_fmu();
+        let model = match plant {
+            Some(plant) if !own => plant.clone(),
+            _ => Fmu::open(path)
+                .with_context(|| format!("cannot open the model FMU {}", path.display()))?,
+        };
+        let method = self.finite_difference();
+        let records = model_records(&model, own, &self.model_params, method)?;
+        let config = self.config(self.settings(trajectory.n_joints())?)?;
+        let model = arm_sensitivity_model(&model, trajectory, &config, &self.model_params, method)
+            .context("cannot set up the model for the sensitivity")?;
+        Ok((model, records))
     }
 }
 
@@ -192,20 +258,8 @@ pub(super) fn trajectory(path: Option<&Path>) -> anyhow::Result<Arc<dyn Trajecto
 pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
     let trajectory = trajectory(args.trajectory.as_deref())?;
     let n = trajectory.n_joints();
-    let mut settings = IlcSettings {
-        q_filter_hz: args.q_filter,
-        ..IlcSettings::paper()
-    };
-    for (name, value) in &args.gains {
-        let target = Target::resolve_controller(name, n)
-            .map_err(|e| anyhow::anyhow!("--gain {name}: {e}"))?;
-        let mut ignored = Vec::new();
-        target.apply(*value, &mut settings, &mut ignored);
-    }
+    let mut settings = args.settings(n)?;
     let law_params: BTreeMap<String, f64> = args.law_params.iter().cloned().collect();
-    for (name, &value) in &law_params {
-        set_law_param(&mut settings, name, value);
-    }
     let law = laws.build(&LawSpec {
         name: &args.law,
         settings: &settings,
@@ -260,44 +314,32 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
     let needs_model = law.needs_sensitivity();
     let open_plant =
         || Fmu::open(&args.fmu).with_context(|| format!("cannot open FMU {}", args.fmu.display()));
-    // An isolated plant is opened by its worker only; the model is opened here.
+    // An isolated plant is opened by its worker only, an isolated model by its own.
     let fmu = match args.isolation.isolate {
         false => Some(open_plant()?),
         true => None,
     };
-    let model = match (&args.model_fmu, needs_model) {
-        (Some(path), _) => Some((
-            Fmu::open(path)
-                .with_context(|| format!("cannot open the model FMU {}", path.display()))?,
-            true,
-        )),
-        (None, true) => Some((fmu.clone().map_or_else(open_plant, Ok)?, false)),
-        (None, false) => None,
+    let model: Option<(Box<dyn Linearise>, _)> = match (needs_model, args.isolation.isolate) {
+        (false, _) => None,
+        (true, false) => {
+            let (model, records) = args.sensitivity_model(fmu.as_ref(), trajectory.clone())?;
+            Some((Box::new(model), records))
+        }
+        (true, true) => {
+            let (model, records) = super::isolate_model::spawn(args)?;
+            Some((Box::new(model), records))
+        }
     };
-    let method = FiniteDifference {
-        delta: args.fd_delta,
-        difference: args.fd_difference,
-        workers: args
-            .workers
-            .map_or(FiniteDifference::default().workers, |w| w as usize),
-    };
-    if let Some((model, own)) = &model {
-        record_model(&mut settings, model, *own, &args.model_params, method)?;
+    if let Some((_, records)) = &model {
+        settings.extra.extend(records.iter().cloned());
     }
-    let config = ArmIlcConfig {
-        friction: args.friction.clone(),
-        parameters: args.params.clone(),
-        settings,
-        step: args.step,
-        restart: args.drift.restart(args.restart)?,
-    };
+    let method = args.finite_difference();
+    let config = args.config(settings)?;
     let resumed = memory.as_ref().map(TrialMemory::trials);
     let experiment = plant_experiment(args, fmu.as_ref(), trajectory.clone(), &config, law, memory);
     let mut experiment = experiment
         .with_context(|| format!("cannot set up the ILC experiment on {}", args.fmu.display()))?;
-    if let Some((model, _)) = &model {
-        let model = arm_sensitivity_model(model, trajectory, &config, &args.model_params, method)
-            .context("cannot set up the model for the sensitivity")?;
+    if let Some((model, _)) = model {
         experiment = experiment.with_model(model);
     }
     if let Some(noise) = noise {
@@ -496,33 +538,31 @@ impl GrowthWarning {
     }
 }
 
-/// Records the model a model-based law differentiates in the memory settings: its source
-/// (`plant`, or the model FMU's name and GUID), each --model-param as parsed, and δ and the
-/// difference, so that a resume with another model is refused by name.
-fn record_model(
-    settings: &mut IlcSettings,
+/// What the memory records of the model a model-based law differentiates: its source
+/// (`plant`, or the model FMU's name and GUID when it is `own_model`), each --model-param as
+/// parsed, and δ and the difference, so that a resume with another model is refused by name.
+pub(super) fn model_records(
     model: &Fmu,
     own_model: bool,
     model_params: &[String],
     method: FiniteDifference,
-) -> anyhow::Result<()> {
-    let extra = &mut settings.extra;
+) -> anyhow::Result<Vec<(String, String)>> {
     let source = if own_model {
         let md = model.model_description();
         format!("{} {}", md.model_name, md.guid)
     } else {
         "plant".into()
     };
-    extra.insert("model.source".into(), source);
+    let mut records = vec![("model.source".to_owned(), source)];
     for text in model_params {
         let a = model
             .parse_assignment(text)
             .with_context(|| format!("--model-param {text}"))?;
-        extra.insert(format!("model.param.{}", a.name), a.value.to_string());
+        records.push((format!("model.param.{}", a.name), a.value.to_string()));
     }
-    extra.insert("model.fd_delta".into(), method.delta.to_string());
-    extra.insert("model.fd_difference".into(), method.difference.to_string());
-    Ok(())
+    records.push(("model.fd_delta".into(), method.delta.to_string()));
+    records.push(("model.fd_difference".into(), method.difference.to_string()));
+    Ok(records)
 }
 
 /// Prints error_l1 at trials 1, 10, 50, 100, 200, 400 and the last, and the reduction ratio.

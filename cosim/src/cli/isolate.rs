@@ -41,7 +41,7 @@ pub struct IsolateArgs {
 
 impl IsolateArgs {
     /// How to isolate: this program as the worker, with the timeout.
-    fn isolation(&self) -> anyhow::Result<Isolation> {
+    pub(super) fn isolation(&self) -> anyhow::Result<Isolation> {
         Ok(Isolation {
             program: std::env::current_exe()
                 .context("cannot find the cosim program to isolate the FMU")?,

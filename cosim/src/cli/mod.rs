@@ -12,6 +12,7 @@ mod drift;
 mod ilc;
 mod inspect;
 mod isolate;
+mod isolate_model;
 mod run;
 mod signals;
 mod simulate;
@@ -54,6 +55,9 @@ enum Command {
     /// The child process of `simulate --isolate` and `ilc --isolate` (internal).
     #[command(name = "__fmu-worker", hide = true, subcommand)]
     FmuWorker(isolate::WorkerCommand),
+    /// The child process of the model of `ilc --isolate` with a model-based law (internal).
+    #[command(name = "__model-worker", hide = true, subcommand)]
+    ModelWorker(isolate_model::ModelWorkerCommand),
 }
 
 /// How a successful command ended.
@@ -83,6 +87,7 @@ pub fn run(cli: Cli, laws: &Laws) -> anyhow::Result<Outcome> {
         Command::SweepMerge(args) => sweep::merge(&args).map(|()| Outcome::Done),
         Command::Run(args) => run::run(&args).map(|()| Outcome::Done),
         Command::FmuWorker(args) => isolate::worker(&args).map(|()| Outcome::Done),
+        Command::ModelWorker(args) => isolate_model::worker(&args).map(|()| Outcome::Done),
     }
 }
 

@@ -54,6 +54,10 @@ pub enum MasterError {
         /// What is wrong.
         reason: String,
     },
+    /// The child process of an isolated model (`cosim ilc --isolate`) failed: it crashed,
+    /// exited or exceeded the call timeout, or the model refused a request (its message).
+    #[error(transparent)]
+    Isolated(#[from] slave_host::isolate::IsolateError),
     /// Persisting the results of a completed trial failed.
     #[error("cannot save the results of trial {trial}")]
     Persist {

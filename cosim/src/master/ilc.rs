@@ -24,8 +24,8 @@
 
 use super::drift::ParameterDrift;
 use super::error::MasterError;
+use super::linearise::Linearise;
 use super::noise::MeasurementNoise;
-use super::sensitivity::SensitivityModel;
 use controller::{Controller, IlcController, TrialMemory, TrialMetrics, TrialRecord};
 use result_files::trial_csv::Measured;
 use slave_host::Slave;
@@ -82,7 +82,7 @@ pub struct IlcExperiment<S: Slave> {
     /// The memory the last completed trial ran with (before its learning update).
     ran_with: Option<TrialMemory>,
     /// The model a model-based law is linearised on.
-    model: Option<SensitivityModel>,
+    model: Option<Box<dyn Linearise>>,
     /// Noise on the measurements, and the record of the true errors it needs.
     noise: Option<(MeasurementNoise, TrialRecord)>,
     /// Plant parameters that change from trial to trial.
@@ -117,9 +117,10 @@ impl<S: Slave> IlcExperiment<S> {
     }
 
     /// The experiment with `model` to compute the sensitivity a model-based law (e.g.
-    /// norm-optimal ILC) asks for ([`controller::LearningLaw::linearise_about`]).
-    pub fn with_model(mut self, model: SensitivityModel) -> Self {
-        self.model = Some(model);
+    /// norm-optimal ILC) asks for ([`controller::LearningLaw::linearise_about`]): a
+    /// [`super::SensitivityModel`], or the same model in a child process.
+    pub fn with_model(mut self, model: impl Linearise + 'static) -> Self {
+        self.model = Some(Box::new(model));
         self
     }
 
@@ -222,7 +223,7 @@ impl<S: Slave> IlcExperiment<S> {
         let Some(about) = law.linearise_about(trial, self.controller.memory()) else {
             return Ok(None);
         };
-        let model = self.model.as_ref().ok_or_else(|| MasterError::Model {
+        let model = self.model.as_mut().ok_or_else(|| MasterError::Model {
             reason: format!(
                 "the learning law `{}` learns from a model's sensitivity, and the experiment \
                  has no model FMU to differentiate",

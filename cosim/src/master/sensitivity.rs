@@ -177,6 +177,11 @@ impl SensitivityModel {
         self.method
     }
 
+    /// The shape of the feedforward G is linearised about: (joints n, samples N + 1).
+    pub fn feedforward_shape(&self) -> (usize, usize) {
+        (self.trajectory.n_joints(), self.steps + 1)
+    }
+
     /// G about the feedforward `about` (per joint, N + 1 samples).
     pub fn linearise(&self, about: &[Vec<f64>]) -> Result<Linearisation, MasterError> {
         let start = Instant::now();

@@ -1,0 +1,130 @@
+//! `cosim ilc --isolate` with a law that learns from a model (norm-optimal ILC): the model
+//! instances of the sensitivity (finite differences through FMU state save and restore,
+//! [`cosim::master::sensitivity`]) live in a child process of their own, this program run
+//! as `cosim __model-worker ilc ARGS` (the run's arguments, parsed again). The worker sets
+//! the model up as the run does in process ([`IlcArgs::sensitivity_model`]) and answers each
+//! linearisation through [`slave_host::isolate::IsolatedService`]: the master sends the
+//! feedforward (n joints × (N + 1) f64), the worker returns G (nN × nN f64, column-major)
+//! and the time it took; the master checks the length before it reads G and builds the
+//! [`Sensitivity`] from it (which refuses a non-finite entry), so G is the in-process one
+//! bit for bit. `--call-timeout` applies to each linearisation.
+
+use super::ilc::IlcArgs;
+use anyhow::Context;
+use clap::Subcommand;
+use controller::Sensitivity;
+use cosim::master::{Linearisation, Linearise, MasterError};
+use nalgebra::DMatrix;
+use serde::{Deserialize, Serialize};
+use slave_host::isolate::{IsolatedService, ServiceChannel};
+use std::ffi::OsString;
+use std::time::Instant;
+
+/// The name of the hidden subcommand of the model's worker.
+pub const MODEL_WORKER_COMMAND: &str = "__model-worker";
+
+/// The request, as errors name it.
+const LINEARISE: &str = "the sensitivity (linearise)";
+
+/// The worker's set-up, as errors name it.
+const SET_UP: &str = "the set-up of the model (opening the FMU, checking its parameters)";
+
+/// The commands a model worker serves the model of.
+#[derive(Debug, Subcommand)]
+pub enum ModelWorkerCommand {
+    /// The model of `cosim ilc ARGS`'s law.
+    Ilc(Box<IlcArgs>),
+}
+
+/// What the model's worker tells the master.
+#[derive(Debug, Serialize, Deserialize)]
+struct ModelGreeting {
+    /// What the memory records of the model (`ilc::model_records`).
+    records: Vec<(String, String)>,
+}
+
+/// The model of a model-based law in a worker process.
+pub(super) struct IsolatedModel {
+    service: IsolatedService,
+}
+
+/// Starts the model's worker of `cosim ilc`; returns it with what the memory records of the
+/// model.
+pub(super) fn spawn(args: &IlcArgs) -> anyhow::Result<(IsolatedModel, Vec<(String, String)>)> {
+    let isolation = args.isolation.isolation()?;
+    let worker_args: Vec<OsString> = std::iter::once(OsString::from(MODEL_WORKER_COMMAND))
+        .chain(std::env::args_os().skip(1))
+        .collect();
+    let (fmu, _) = args.model_fmu();
+    let (service, greeting): (_, ModelGreeting) =
+        IsolatedService::spawn(&isolation, &worker_args, fmu, SET_UP)?;
+    Ok((IsolatedModel { service }, greeting.records))
+}
+
+impl Linearise for IsolatedModel {
+    /// G from the worker; the elapsed time is the whole request's (the worker's build, and
+    /// the transfer of the feedforward and of G).
+    fn linearise(&mut self, about: &[Vec<f64>]) -> Result<Linearisation, MasterError> {
+        let started = Instant::now();
+        let n = about.len();
+        let size = n * about.first().map_or(0, Vec::len).saturating_sub(1);
+        let mut g = DMatrix::<f64>::zeros(size, size);
+        let built = self
+            .service
+            .call(LINEARISE, &about.concat(), g.as_mut_slice())?;
+        let sensitivity = Sensitivity::new(n, g, about.to_vec())?;
+        let elapsed = started.elapsed();
+        log::info!(
+            "the model's process built G ({size} × {size}) in {:.3} s; with the transfer of \
+             the feedforward and G ({:.1} MB) the linearisation took {:.3} s",
+            built.as_secs_f64(),
+            (8 * size * size) as f64 / 1e6,
+            elapsed.as_secs_f64()
+        );
+        Ok(Linearisation {
+            sensitivity,
+            elapsed,
+        })
+    }
+}
+
+/// G of a linearisation, as the worker sends it.
+struct Matrix(Linearisation);
+
+impl AsRef<[f64]> for Matrix {
+    fn as_ref(&self) -> &[f64] {
+        self.0.sensitivity.matrix().as_slice()
+    }
+}
+
+/// `cosim __model-worker COMMAND ARGS`: sets the model up as COMMAND does in process, greets
+/// the master and answers its linearisations until it closes the pipe. A failed set-up is
+/// reported to the master, which reports it as its own error.
+pub fn worker(command: &ModelWorkerCommand) -> anyhow::Result<()> {
+    let channel = ServiceChannel::take_stdio().context("the model worker's pipes")?;
+    let ModelWorkerCommand::Ilc(args) = command;
+    let trajectory = super::ilc::trajectory(args.trajectory.as_deref());
+    let model = trajectory.and_then(|t| args.sensitivity_model(None, t));
+    let served = match model {
+        Ok((model, records)) => {
+            let (n, samples) = model.feedforward_shape();
+            let greeting = ModelGreeting { records };
+            channel.serve(&greeting, n * samples, |request| {
+                if request.len() != n * samples {
+                    return Err(format!(
+                        "a feedforward of {} values, where the model's is {n} joints × {samples} \
+                         samples",
+                        request.len()
+                    ));
+                }
+                let about: Vec<Vec<f64>> = request.chunks(samples).map(<[f64]>::to_vec).collect();
+                model
+                    .linearise(&about)
+                    .map(Matrix)
+                    .map_err(|e| super::report(&e.into()))
+            })
+        }
+        Err(e) => channel.refuse(&super::report(&e)),
+    };
+    Ok(served?)
+}
