@@ -128,3 +128,60 @@ pub fn worker(command: &ModelWorkerCommand) -> anyhow::Result<()> {
     };
     Ok(served?)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use slave_host::isolate::Isolation;
+    use std::path::Path;
+    use std::time::Duration;
+
+    /// A model worker that is a shell script: it greets, skips a request about 2 joints × 2
+    /// samples (a 2 × 2 G) and answers `g`.
+    fn fake_model(g: [f64; 4]) -> IsolatedModel {
+        let mut greeting = vec![b'K'];
+        let json = br#"{"records":[]}"#;
+        greeting.extend_from_slice(&(json.len() as u32).to_le_bytes());
+        greeting.extend_from_slice(json);
+        let mut answer = vec![b'K'];
+        answer.extend_from_slice(&7u64.to_le_bytes());
+        answer.extend_from_slice(&4u64.to_le_bytes());
+        answer.extend(g.iter().flat_map(|v| v.to_le_bytes()));
+        let escaped =
+            |bytes: &[u8]| -> String { bytes.iter().map(|b| format!("\\{b:03o}")).collect() };
+        let script = format!(
+            "printf '{}'; head -c 41 >/dev/null; printf '{}'; cat >/dev/null",
+            escaped(&greeting),
+            escaped(&answer)
+        );
+        let isolation = Isolation {
+            program: "/bin/sh".into(),
+            call_timeout: Some(Duration::from_secs(20)),
+        };
+        let args = ["-c".into(), OsString::from(script)];
+        let (service, greeting): (_, ModelGreeting) =
+            IsolatedService::spawn(&isolation, &args, Path::new("Fake.fmu"), SET_UP).unwrap();
+        assert!(greeting.records.is_empty());
+        IsolatedModel { service }
+    }
+
+    #[test]
+    fn the_g_of_the_worker_becomes_the_sensitivity_about_the_feedforward_sent() {
+        let g = [1.0, 0.25, 0.0, 1.0];
+        let about = vec![vec![0.5, 0.0], vec![-0.5, 0.0]];
+        let linearisation = fake_model(g).linearise(&about).unwrap();
+        let sensitivity = linearisation.sensitivity;
+        assert_eq!(sensitivity.matrix().as_slice(), g);
+        assert_eq!(sensitivity.about(), about);
+    }
+
+    #[test]
+    fn a_non_finite_g_from_the_worker_is_refused_naming_the_entry() {
+        let about = vec![vec![0.5, 0.0], vec![-0.5, 0.0]];
+        let error = fake_model([1.0, f64::NAN, 0.0, 1.0])
+            .linearise(&about)
+            .unwrap_err()
+            .to_string();
+        assert!(error.contains("entry (1, 0) is NaN"), "{error}");
+    }
+}

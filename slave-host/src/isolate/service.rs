@@ -362,3 +362,125 @@ fn duplicate(fd: i32) -> io::Result<OwnedFd> {
     // SAFETY: `copy` is a fresh descriptor nobody else owns.
     Ok(unsafe { OwnedFd::from_raw_fd(copy) })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `bytes` as `printf` escapes.
+    fn escaped(bytes: &[u8]) -> String {
+        bytes.iter().map(|b| format!("\\{b:03o}")).collect()
+    }
+
+    /// The greeting `7` (a u32 as JSON).
+    fn greeting() -> Vec<u8> {
+        let mut bytes = vec![protocol::OK];
+        bytes.extend_from_slice(&1u32.to_le_bytes());
+        bytes.push(b'7');
+        bytes
+    }
+
+    /// The head of an answer: OK, `nanos`, `count`.
+    fn answer_head(nanos: u64, count: u64) -> Vec<u8> {
+        let mut bytes = vec![protocol::OK];
+        bytes.extend_from_slice(&nanos.to_le_bytes());
+        bytes.extend_from_slice(&count.to_le_bytes());
+        bytes
+    }
+
+    /// A worker that is the shell `script` (`printf`, `head -c`), greeted with 7.
+    fn spawn(script: &str) -> Result<(IsolatedService, u32), IsolateError> {
+        let isolation = Isolation {
+            program: "/bin/sh".into(),
+            call_timeout: Some(Duration::from_secs(20)),
+        };
+        let args = ["-c".into(), OsString::from(script)];
+        IsolatedService::spawn(&isolation, &args, Path::new("Fake.fmu"), "the set-up")
+    }
+
+    #[test]
+    fn a_request_and_its_answer_cross_bit_for_bit_with_the_workers_time() {
+        // The worker skips the request's head and sends its 4 values back.
+        let script = format!(
+            "printf '{}'; head -c 9 >/dev/null; printf '{}'; head -c 32; cat >/dev/null",
+            escaped(&greeting()),
+            escaped(&answer_head(1234, 4))
+        );
+        let (mut service, greeting) = spawn(&script).unwrap();
+        assert_eq!(greeting, 7);
+        let request = [f64::from_bits(0x7ff8_0000_dead_beef), -0.0, 5e-324, -1e308];
+        let mut answer = [0.0; 4];
+        let took = service.call("echo", &request, &mut answer).unwrap();
+        assert_eq!(took, Duration::from_nanos(1234));
+        for (a, b) in request.iter().zip(answer) {
+            assert_eq!(a.to_bits(), b.to_bits());
+        }
+    }
+
+    #[test]
+    fn an_answer_of_another_length_is_refused_before_it_is_read_and_ends_the_worker() {
+        let script = format!(
+            "printf '{}'; head -c 17 >/dev/null; printf '{}'; cat >/dev/null",
+            escaped(&greeting()),
+            escaped(&answer_head(1, 1 << 40))
+        );
+        let (mut service, _) = spawn(&script).unwrap();
+        let mut answer = [0.0; 4];
+        let error = service.call("the G", &[1.0], &mut answer).unwrap_err();
+        assert_eq!(
+            error.to_string(),
+            "the isolated process of FMU Fake.fmu sent a malformed answer to the G: \
+             1099511627776 values, where 4 were expected"
+        );
+        let later = service.call("the G", &[1.0], &mut answer).unwrap_err();
+        assert!(
+            later.to_string().contains("has ended earlier (")
+                && later.to_string().contains("1099511627776"),
+            "{later}"
+        );
+    }
+
+    #[test]
+    fn a_worker_that_dies_in_its_answer_is_named_with_its_status() {
+        // Half of the answer, then exit 3.
+        let script = format!(
+            "printf '{}'; head -c 17 >/dev/null; printf '{}'; exit 3",
+            escaped(&greeting()),
+            escaped(&[answer_head(1, 2), vec![0; 8]].concat())
+        );
+        let (mut service, _) = spawn(&script).unwrap();
+        let error = service.call("the G", &[1.0], &mut [0.0; 2]).unwrap_err();
+        assert_eq!(
+            error.to_string(),
+            "the isolated process of FMU Fake.fmu died in the G (exit status 3)"
+        );
+    }
+
+    #[test]
+    fn a_refused_request_is_the_workers_message_and_the_worker_serves_on() {
+        let mut failure = Vec::new();
+        protocol::put_failure(&mut failure, 1, "no such feedforward").unwrap();
+        let script = format!(
+            "printf '{}'; head -c 17 >/dev/null; printf '{}'; head -c 9 >/dev/null; \
+             printf '{}'; head -c 8; cat >/dev/null",
+            escaped(&greeting()),
+            escaped(&failure),
+            escaped(&answer_head(5, 1))
+        );
+        let (mut service, _) = spawn(&script).unwrap();
+        let mut answer = [0.0];
+        let error = service.call("the G", &[1.0], &mut answer).unwrap_err();
+        assert_eq!(error.to_string(), "no such feedforward");
+        service.call("the G", &[2.5], &mut answer).unwrap();
+        assert_eq!(answer, [2.5]);
+    }
+
+    #[test]
+    fn a_refused_set_up_is_the_workers_message() {
+        let mut failure = Vec::new();
+        protocol::put_failure(&mut failure, 0, "cannot open the model FMU").unwrap();
+        let script = format!("printf '{}'", escaped(&failure));
+        let error = spawn(&script).map(|_| ()).unwrap_err();
+        assert_eq!(error.to_string(), "cannot open the model FMU");
+    }
+}
