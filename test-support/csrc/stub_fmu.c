@@ -21,7 +21,9 @@
  * pointer there instead (SIGSEGV), -DSTUB_HANG_IN_DOSTEP=T never returns from it (it waits
  * for a signal), -DSTUB_FREE_ABORT aborts in fmi2FreeInstance. -DSTUB_FROM_RUN=N makes the
  * three DoStep switches act only from the N-th run on (a run starts with each fmi2DoStep from
- * the start time of fmi2SetupExperiment, e.g. each trial of an ILC experiment; default 1).
+ * the start time of fmi2SetupExperiment, e.g. each trial of an ILC experiment; default 1), and
+ * -DSTUB_FROM_INSTANCE=N only in the N-th instance the library creates and later ones (a count
+ * of the process, e.g. the model instance of norm-optimal ILC's second linearisation; default 1).
  *
  * A two-joint "arm" (Real value references 10-19, the TwoLinkArm contract that `cosim ilc`
  * drives): inputs tau1, tau2 (10, 11), outputs q1, q2 (12, 13) and dq1, dq2 (14, 15),
@@ -88,6 +90,7 @@ typedef struct {
     int live_states;
     double start;
     int runs; /* fmi2DoStep calls from `start`: not part of the FMU state, never reset */
+    int ordinal; /* 1 for the first instance the library created in this process, ... */
     StubData data;
 } Stub;
 
@@ -147,8 +150,10 @@ EXPORT fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String 
                    "wrong GUID %s, expected %s", guid ? guid : "(null)", STUB_GUID);
         return NULL;
     }
+    static int instances = 0;
     Stub *s = cb->allocateMemory(1, sizeof(Stub));
     if (s == NULL) return NULL;
+    s->ordinal = ++instances;
     s->cb = cb;
     snprintf(s->name, sizeof s->name, "%s", name);
     s->logging_on = logging_on;
@@ -445,7 +450,10 @@ EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolea
 #define STUB_FROM_RUN 1
 #endif
     if (t == s->start) s->runs++;
-    int misbehave = s->runs >= STUB_FROM_RUN;
+#ifndef STUB_FROM_INSTANCE
+#define STUB_FROM_INSTANCE 1
+#endif
+    int misbehave = s->runs >= STUB_FROM_RUN && s->ordinal >= STUB_FROM_INSTANCE;
     (void)misbehave;
 #ifdef STUB_EXIT_IN_DOSTEP
     if (misbehave && t + h > STUB_EXIT_IN_DOSTEP) exit(0);

@@ -14,7 +14,7 @@ use test_support::stub::{compile_stub, stub_arm_description, stub_fmu_with};
 const TRAJECTORY: &str = "time,q1,q2\n0,0,0\n0.1,0.05,-0.02\n0.2,0.15,-0.05\n0.3,0.2,-0.1\n";
 
 /// The Stub arm FMU compiled with `defines`, and the trajectory, in `dir`.
-fn stub_arm(dir: &Path, defines: &[&str]) -> PathBuf {
+pub(crate) fn stub_arm(dir: &Path, defines: &[&str]) -> PathBuf {
     std::fs::write(dir.join("traj.csv"), TRAJECTORY).unwrap();
     let library = compile_stub(defines);
     stub_fmu_with(dir, "Arm.fmu", &stub_arm_description(), &library)
@@ -22,11 +22,12 @@ fn stub_arm(dir: &Path, defines: &[&str]) -> PathBuf {
 
 /// `cosim ilc` on the Stub arm of `dir` into `dir/out` with `extra`, its TMPDIR
 /// `dir/tmp`, ended by the test (and failed) if it runs longer than a minute.
-fn ilc_on_stub(dir: &Path, extra: &[&str]) -> (Output, Duration) {
+pub(crate) fn ilc_on_stub(dir: &Path, extra: &[&str]) -> (Output, Duration) {
     ilc_on_stub_into(dir, "out", "tmp", extra)
 }
 
-/// [`ilc_on_stub`] into `dir/out` with TMPDIR `dir/tmp`.
+/// [`ilc_on_stub`] into `dir/out` with TMPDIR `dir/tmp`; `--out` is given as an absolute
+/// path, so that the workers' command lines name `dir`.
 fn ilc_on_stub_into(dir: &Path, out: &str, tmp: &str, extra: &[&str]) -> (Output, Duration) {
     let tmp = dir.join(tmp);
     std::fs::create_dir_all(&tmp).unwrap();
@@ -41,7 +42,8 @@ fn ilc_on_stub_into(dir: &Path, out: &str, tmp: &str, extra: &[&str]) -> (Output
             "--trials",
             "3",
         ])
-        .args(["--out", out])
+        .arg("--out")
+        .arg(dir.join(out))
         .args(extra)
         .current_dir(dir)
         .env("TMPDIR", &tmp);
@@ -57,13 +59,14 @@ fn summary_trials(dir: &Path) -> Vec<u64> {
         .collect()
 }
 
-/// The processes whose command line mentions `needle`.
+/// The worker processes (of a plant or of a model) whose command line mentions `needle`.
 fn processes_mentioning(needle: &str) -> Vec<String> {
     let mut found = Vec::new();
     for entry in std::fs::read_dir("/proc").unwrap().flatten() {
         if let Ok(cmdline) = std::fs::read(entry.path().join("cmdline")) {
             let cmdline = String::from_utf8_lossy(&cmdline).replace('\0', " ");
-            if cmdline.contains(needle) && cmdline.contains("__fmu-worker") {
+            let worker = cmdline.contains("__fmu-worker") || cmdline.contains("__model-worker");
+            if cmdline.contains(needle) && worker {
                 found.push(format!(
                     "{}: {cmdline}",
                     entry.file_name().to_string_lossy()
@@ -76,7 +79,7 @@ fn processes_mentioning(needle: &str) -> Vec<String> {
 
 /// Asserts that trial 1 was kept (its row and a memory of 1 trial), that nothing is left
 /// in the run's TMPDIR and that no worker of `dir` runs.
-fn assert_trial_1_kept_and_cleaned_up(dir: &Path, stderr: &str) {
+pub(crate) fn assert_trial_1_kept_and_cleaned_up(dir: &Path, stderr: &str) {
     assert_eq!(summary_trials(dir), [1], "{stderr}");
     let memory = std::fs::read_to_string(dir.join("out/memory.json")).unwrap();
     assert!(

@@ -13,6 +13,7 @@ mod ilc_resume;
 mod importer_findings;
 mod inspect_reads_only;
 mod isolate_ilc;
+mod isolate_model;
 mod isolate_simulate;
 mod kill_fixtures;
 mod noise_summary;
