@@ -68,11 +68,10 @@ impl Linearise for IsolatedModel {
         let started = Instant::now();
         let n = about.len();
         let size = n * about.first().map_or(0, Vec::len).saturating_sub(1);
-        let mut g = DMatrix::<f64>::zeros(size, size);
-        let built = self
-            .service
-            .call(LINEARISE, &about.concat(), g.as_mut_slice())?;
-        let sensitivity = Sensitivity::new(n, g, about.to_vec())?;
+        // Zeroed lazily (calloc): the transfer writes each page once.
+        let mut g = vec![0.0; size * size];
+        let built = self.service.call(LINEARISE, &about.concat(), &mut g)?;
+        let sensitivity = Sensitivity::new(n, DMatrix::from_vec(size, size, g), about.to_vec())?;
         let elapsed = started.elapsed();
         log::info!(
             "the model's process built G ({size} × {size}) in {:.3} s; with the transfer of \
