@@ -28,13 +28,14 @@ pub struct IsolateArgs {
     /// abort or exit of the FMU becomes an error naming the FMU, the function and the
     /// signal or exit status, and what was computed so far is kept (simulate: in `--out`'s
     /// `.partial` file; ilc: the completed trials in summary.csv and the memory). For
-    /// `cosim ilc` this is the plant instance the trials run through; the model instances
-    /// of norm-optimal ILC's sensitivity (FMU state save and restore) stay in this process.
+    /// `cosim ilc` this is the plant instance the trials run through, and for a law that
+    /// learns from a model (norm-optimal) the model instances of its sensitivity too, in a
+    /// child process of their own.
     #[arg(long)]
     pub(super) isolate: bool,
-    /// With --isolate: an FMI call (the set-up of the instance counting as one) that takes
-    /// longer than S seconds kills the child process and fails the run, naming the FMU and
-    /// the function.
+    /// With --isolate: an FMI call (the set-up of the instance counting as one), or one
+    /// build of a model's sensitivity, that takes longer than S seconds kills the child
+    /// process and fails the run, naming the FMU and the function.
     #[arg(long = "call-timeout", value_name = "S", requires = "isolate", value_parser = positive)]
     call_timeout: Option<f64>,
 }
