@@ -541,7 +541,7 @@ impl GrowthWarning {
 /// What the memory records of the model a model-based law differentiates: its source
 /// (`plant`, or the model FMU's name and GUID when it is `own_model`), each --model-param as
 /// parsed, and δ and the difference, so that a resume with another model is refused by name.
-pub(super) fn model_records(
+fn model_records(
     model: &Fmu,
     own_model: bool,
     model_params: &[String],
