@@ -39,7 +39,9 @@ pub const REQUEST: u8 = b'Q';
 /// How many values an answer is encoded and decoded in at a time (64 KiB).
 const PIECE: usize = 8192;
 
-/// The master's side: a worker that serves requests ([`ServiceChannel::serve`]).
+/// The master's side: a worker that serves requests ([`ServiceChannel::serve`]). Dropping it
+/// closes the requests pipe, on which the worker ends (it is killed if it has not within a
+/// second), and removes the worker's `TMPDIR`.
 pub struct IsolatedService {
     process: WorkerProcess,
     fmu: String,
