@@ -27,8 +27,8 @@ commands:
   fmu              build the release plant and controller libraries and write
                    <target>/fmu/TwoLinkArm.fmu and <target>/fmu/IlcController.fmu
   test [--only STAGE]
-                   setup, cargo fmt --check, clippy --release -D warnings, the release test
-                   build (both FMUs are packaged from it), cargo test --release, the Slurm
+                   setup, cargo fmt --check, clippy -D warnings, the test build in the `ci`
+                   profile (both FMUs are packaged from it), cargo test of it, the Slurm
                    tests on a local cluster, then the FMPy tests (pytest tests/python);
                    stops at the first failure; --only runs one stage:
                    {test_stages}

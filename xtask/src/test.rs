@@ -1,20 +1,22 @@
-//! `cargo xtask test`: set-up, formatting, lints, the release build with both FMUs, the Rust
+//! `cargo xtask test`: set-up, formatting, lints, the test build with both FMUs, the Rust
 //! tests, the Slurm tests and the FMPy tests, in that order, stopping at the first stage that
 //! fails. `cargo xtask test --only STAGE` runs one stage alone.
 //!
-//! The Rust tests run with `--release`: the FMU and the `cosim` binary are release builds
-//! anyway, and the physics-heavy tests run many times faster than in a debug build. Every
-//! stage after `fmt` builds with the same profile and the same features, so each crate is
-//! compiled once:
-//! - `clippy` runs with `--release`: the build scripts (fmi-sys's bindgen run among them) and
-//!   proc macros it compiles are the ones the release build reuses;
-//! - `build` is `cargo test --workspace --release --no-run` (without xtask, tested in debug
-//!   by `cargo test -p xtask` with the dependencies `cargo xtask` itself was built with, and
-//!   without the benchmarks' package, [`test_build::SCOPE`]), and both FMUs and the `cosim`
-//!   binary of the FMPy tests are taken from its artifacts ([`test_build`]). A separate
-//!   `cargo build -p plant-fmu` or `-p cosim` resolves the dependencies' features for that
-//!   package alone, without the test dependencies', and so compiled most of the dependency
-//!   tree a second time.
+//! The Rust tests run in the `ci` profile ([`test_build::PROFILE`]): the release profile with
+//! the plant and controller FMUs, the FMI layers, the learning laws, linear algebra and the
+//! isolated FMU host optimised fully and everything else at opt-level 1, which compiles in
+//! about half the time of a full release build; the physics-heavy tests run many times
+//! faster than in a debug build. Every stage after `fmt` builds with the same profile and
+//! the same features, so each crate is compiled once:
+//! - `clippy` runs in that profile: the build scripts (fmi-sys's bindgen run among them) and
+//!   proc macros it compiles are the ones the test build reuses;
+//! - `build` is `cargo test --workspace --profile ci --no-run` (without xtask, tested in
+//!   debug by `cargo test -p xtask` with the dependencies `cargo xtask` itself was built
+//!   with, and without the benchmarks' package, [`test_build::SCOPE`]), and both FMUs and the
+//!   `cosim` binary of the FMPy tests are taken from its artifacts ([`test_build`]). A
+//!   separate `cargo build -p plant-fmu` or `-p cosim` resolves the dependencies' features
+//!   for that package alone, without the test dependencies', and so compiled most of the
+//!   dependency tree a second time.
 //!
 //! The `slurm` stage starts a throwaway single-node Slurm cluster under `<target>/slurm`
 //! (`scripts/slurm/start-local-cluster.sh`), runs cosim's `sweep_slurm` tests against it
@@ -37,7 +39,7 @@ struct TestEnv {
     fmu: Option<PathBuf>,
     /// `ILCOSIM_CONTROLLER_FMU`: the packaged controller FMU.
     controller_fmu: Option<PathBuf>,
-    /// `ILCOSIM_COSIM`: the release `cosim` binary.
+    /// `ILCOSIM_COSIM`: the test build's `cosim` binary.
     cosim: Option<PathBuf>,
 }
 
@@ -74,7 +76,8 @@ const STAGES: [Stage; 7] = [
                 "clippy",
                 "--workspace",
                 "--all-targets",
-                "--release",
+                "--profile",
+                test_build::PROFILE,
                 "--",
                 "-D",
                 "warnings",

@@ -1,4 +1,4 @@
-//! The release test build (`cargo test --workspace --release --no-run`, [`SCOPE`]) and the
+//! The test build (`cargo test --workspace --profile ci --no-run`, [`SCOPE`]) and the
 //! artifacts it reports.
 //!
 //! `cargo xtask test` packages its FMUs from this build instead of a `cargo build -p
@@ -84,18 +84,24 @@ impl Artifacts {
     }
 }
 
-/// What the release test build and the test stages that run it cover: the workspace without
-/// `xtask` (tested in its own debug build, which `cargo xtask` has already compiled) and
-/// without `ilcosim-benches` (criterion and its dependencies are for `cargo xtask bench`).
-/// Every stage uses the same scope, so cargo resolves the same features and reuses the build.
-pub const SCOPE: [&str; 6] = [
+/// What the test build and the test stages that run it cover: the workspace without `xtask`
+/// (tested in its own debug build, which `cargo xtask` has already compiled) and without
+/// `ilcosim-benches` (criterion and its dependencies are for `cargo xtask bench`), in the
+/// `ci` profile of the root `Cargo.toml` (the release profile with the code the tests do not
+/// spend their time in at opt-level 1). Every stage uses the same scope, so cargo resolves
+/// the same features and reuses the build.
+pub const SCOPE: [&str; 7] = [
     "--workspace",
-    "--release",
+    "--profile",
+    PROFILE,
     "--exclude",
     "xtask",
     "--exclude",
     "ilcosim-benches",
 ];
+
+/// The profile of the test build (its artifacts are in `<target>/ci/`).
+pub const PROFILE: &str = "ci";
 
 /// A `cargo` command for the test stages: [`Workspace::cargo`] with `ZSTD_SYS_USE_PKG_CONFIG`
 /// set, so that zstd-sys (through rust-fmi's `zip`, the tests' second importer) links the
