@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 
-use crate::master::MasterError;
+use crate::master::{MasterError, SlaveError};
 use fmi_import::ImportError;
 use ssp::{ConnectorKind, SspError};
 
@@ -163,8 +163,8 @@ pub enum SystemError {
         operation: &'static str,
         /// The communication point.
         time: f64,
-        /// The importer's error.
-        source: Box<ImportError>,
+        /// The component's error (the importer's, or an isolated process's).
+        source: SlaveError,
     },
     /// The simulation loop failed (settings or a component).
     #[error(transparent)]

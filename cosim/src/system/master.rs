@@ -2,39 +2,58 @@
 //! inputs ([`SystemPlan::inputs`]) and whose outputs are all (non-String) outputs of all
 //! components, so that [`crate::master::simulate()`] runs it on the same communication grid,
 //! with the same input CSV, as a single FMU.
+//!
+//! Each component is a slave of its own ([`ComponentSlave`] in this process, or any
+//! [`EndingSlave`] with the same [`ComponentPorts`], such as an isolated one in a worker
+//! process): the system keeps each component's input values, sets them all before the
+//! component's outputs are read or it steps when one has changed, and reads all of a
+//! component's outputs at once, again only when its inputs or its state changed since.
 
-use crate::master::{column_kind, Slave, SlaveError};
-use fmi_import::{Fmu, ImportError, Instance, Value, ValueType, VariableRefs};
+use crate::master::{column_kind, EndingSlave, Slave, SlaveError};
+use fmi_import::{Fmu, ValueType};
 use result_files::ColumnKind;
 
+use super::component::{ComponentPorts, ComponentSlave, UNSET};
 use super::error::SystemError;
 use super::plan::{Algorithm, Node, SystemPlan};
 
-/// A system of initialized FMU instances, advanced by [`Slave::do_step`] with the plan's
+/// One component as the system drives it: its slave, its input values, its outputs as last
+/// read.
+struct Unit {
+    slave: Box<dyn EndingSlave>,
+    inputs: Vec<f64>,
+    /// Inputs changed since they were last set.
+    changed: bool,
+    outputs: Vec<f64>,
+    /// `outputs` are what the slave gives now.
+    fresh: bool,
+}
+
+/// A system of initialized components, advanced by [`Slave::do_step`] with the plan's
 /// algorithm.
 pub struct SystemSlave {
     plan: SystemPlan,
-    instances: Vec<Instance>,
-    /// One-variable references per output and per link target.
-    output_refs: Vec<VariableRefs>,
-    input_refs: Vec<VariableRefs>,
-    /// Per external input, one-variable references per target.
-    external_refs: Vec<Vec<VariableRefs>>,
-    /// The outputs' values as last read.
-    values: Vec<Value>,
+    units: Vec<Unit>,
+    /// Per output: its component's output slot (`None` for a String, which is not read).
+    output_slots: Vec<Option<usize>>,
+    /// The outputs' values as last read (NaN for Strings).
+    values: Vec<f64>,
+    /// Per link: its input slot in the target component.
+    link_slots: Vec<usize>,
+    /// Per external input, per target: its input slot in the target component.
+    external_slots: Vec<Vec<usize>>,
     /// Indices of the outputs in [`Slave::get_outputs`] (all but Strings), with the kind of
     /// their result column.
     recorded: Vec<(usize, ColumnKind)>,
     /// Whether the outputs (and for Gauss-Seidel the inputs) are up to date at `time`.
     evaluated: bool,
     time: f64,
-    start: f64,
-    stop: f64,
 }
 
 impl SystemSlave {
-    /// Instantiates every component of `plan` from `fmus` (one per component, in order),
-    /// applies its parameters and initializes it for [`start`, `stop`].
+    /// Instantiates every component of `plan` in this process from `fmus` (one per
+    /// component, in order), applies its parameters and initializes it for [`start`,
+    /// `stop`].
     pub fn new(plan: SystemPlan, fmus: &[Fmu], start: f64, stop: f64) -> Result<Self, SystemError> {
         if fmus.len() != plan.components.len() {
             return Err(SystemError::Setting(format!(
@@ -44,88 +63,95 @@ impl SystemSlave {
                 plan.name
             )));
         }
-        let import = |c: usize| {
-            let component = &plan.components[c];
-            move |source| SystemError::Import {
-                component: component.name.clone(),
-                path: component.path.clone(),
-                source: Box::new(source),
+        check_numeric_links(&plan)?;
+        let components = (0..plan.components.len())
+            .map(|c| {
+                ComponentSlave::new(&plan, c, &fmus[c], start, stop)
+                    .map(|s| Box::new(s) as Box<dyn EndingSlave>)
+                    .map_err(|source| SystemError::Import {
+                        component: plan.components[c].name.clone(),
+                        path: plan.components[c].path.clone(),
+                        source: Box::new(source),
+                    })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        Self::with_components(plan, components, start)
+    }
+
+    /// The system of `plan` on `components`, initialized slaves at `start` with the
+    /// [`ComponentPorts`] of their components (one per component, in order).
+    pub fn with_components(
+        plan: SystemPlan,
+        components: Vec<Box<dyn EndingSlave>>,
+        start: f64,
+    ) -> Result<Self, SystemError> {
+        check_numeric_links(&plan)?;
+        let mut units = Vec::with_capacity(components.len());
+        for (c, slave) in components.into_iter().enumerate() {
+            let ports = ComponentPorts::of(&plan, c);
+            if (slave.n_inputs(), slave.n_outputs()) != (ports.inputs.len(), ports.outputs.len()) {
+                return Err(SystemError::Setting(format!(
+                    "component '{}' has {} inputs and {} outputs, its slave {} and {}",
+                    plan.components[c].name,
+                    ports.inputs.len(),
+                    ports.outputs.len(),
+                    slave.n_inputs(),
+                    slave.n_outputs()
+                )));
             }
+            units.push(Unit {
+                inputs: vec![UNSET; ports.inputs.len()],
+                changed: false,
+                outputs: vec![f64::NAN; ports.outputs.len()],
+                fresh: false,
+                slave,
+            });
+        }
+        if units.len() != plan.components.len() {
+            return Err(SystemError::Setting(format!(
+                "{} slaves for the {} components of system '{}'",
+                units.len(),
+                plan.components.len(),
+                plan.name
+            )));
+        }
+        // The slots in the order of ComponentPorts: links, then external targets; outputs.
+        let mut next_input = vec![0usize; units.len()];
+        let mut slot = |c: usize| {
+            next_input[c] += 1;
+            next_input[c] - 1
         };
-        // The references of one variable of component `c`.
-        let one = |c: usize, value_type, variable: &str| {
-            fmus[c].refs(value_type, &[variable]).map_err(import(c))
-        };
-        let output_refs = plan
-            .outputs
-            .iter()
-            .map(|o| one(o.component, o.value_type, &o.variable))
-            .collect::<Result<Vec<_>, _>>()?;
-        let input_refs = plan
-            .links
-            .iter()
-            .map(|l| one(l.component, l.value_type, &l.input))
-            .collect::<Result<Vec<_>, _>>()?;
-        let external_refs = plan
+        let link_slots = plan.links.iter().map(|l| slot(l.component)).collect();
+        let external_slots = plan
             .inputs
             .iter()
-            .map(|input| {
-                input
-                    .targets
-                    .iter()
-                    .map(|t| one(t.component, ValueType::Real, &t.variable))
-                    .collect::<Result<Vec<_>, _>>()
-            })
-            .collect::<Result<Vec<_>, _>>()?;
-        let instances = plan
-            .components
+            .map(|i| i.targets.iter().map(|t| slot(t.component)).collect())
+            .collect();
+        let mut next_output = vec![0usize; units.len()];
+        let output_slots = plan
+            .outputs
             .iter()
-            .enumerate()
-            .map(|(c, component)| {
-                fmus[c]
-                    .instantiate(&component.name, false)
-                    .map_err(import(c))
+            .map(|o| {
+                (o.value_type != ValueType::String).then(|| {
+                    next_output[o.component] += 1;
+                    next_output[o.component] - 1
+                })
             })
-            .collect::<Result<Vec<_>, _>>()?;
+            .collect();
         let recorded = (0..plan.outputs.len())
             .filter_map(|o| Some((o, column_kind(plan.outputs[o].value_type)?)))
             .collect();
-        let mut slave = Self {
-            values: vec![Value::Real(f64::NAN); plan.outputs.len()],
+        Ok(Self {
+            values: vec![f64::NAN; plan.outputs.len()],
             plan,
-            instances,
-            output_refs,
-            input_refs,
-            external_refs,
+            units,
+            output_slots,
+            link_slots,
+            external_slots,
             recorded,
             evaluated: false,
             time: start,
-            start,
-            stop,
-        };
-        slave.initialize()?;
-        Ok(slave)
-    }
-
-    /// Applies the parameters and initializes every instance.
-    fn initialize(&mut self) -> Result<(), SystemError> {
-        for (c, component) in self.plan.components.iter().enumerate() {
-            let instance = &mut self.instances[c];
-            let failed = |source| SystemError::Import {
-                component: component.name.clone(),
-                path: component.path.clone(),
-                source: Box::new(source),
-            };
-            for assignment in &component.parameters {
-                instance.apply(assignment).map_err(failed)?;
-            }
-            instance
-                .initialize(self.start, Some(self.stop))
-                .map_err(failed)?;
-        }
-        self.time = self.start;
-        self.evaluated = false;
-        Ok(())
+        })
     }
 
     /// The plan this system runs.
@@ -147,15 +173,16 @@ impl SystemSlave {
         self.recorded.iter().map(|&(_, kind)| kind).collect()
     }
 
-    /// `fmi2Terminate` on every instance.
+    /// Ends every component (`fmi2Terminate`; an isolated one's process too), all of them
+    /// also when one fails; the first failure is returned.
     pub fn terminate(&mut self) -> Result<(), SystemError> {
-        for c in 0..self.instances.len() {
-            let time = self.time;
-            self.instances[c]
-                .terminate()
-                .map_err(|source| self.run_error(c, "fmi2Terminate", time, source))?;
+        let mut first = None;
+        for c in 0..self.units.len() {
+            if let Err(source) = self.units[c].slave.end() {
+                first.get_or_insert(self.run_error(c, "fmi2Terminate", self.time, source));
+            }
         }
-        Ok(())
+        first.map_or(Ok(()), Err)
     }
 
     fn run_error(
@@ -163,61 +190,57 @@ impl SystemSlave {
         c: usize,
         operation: &'static str,
         time: f64,
-        source: ImportError,
+        source: SlaveError,
     ) -> SystemError {
         SystemError::Run {
             component: self.plan.components[c].name.clone(),
             operation,
             time,
-            source: Box::new(source),
+            source,
         }
     }
 
-    /// Reads output `o` into `values`.
+    /// Sets component `c`'s inputs if they changed since they were last set.
+    fn flush(&mut self, c: usize) -> Result<(), SystemError> {
+        let unit = &mut self.units[c];
+        if !unit.changed {
+            return Ok(());
+        }
+        unit.changed = false;
+        unit.fresh = false;
+        let result = unit.slave.set_inputs(&unit.inputs);
+        result.map_err(|source| self.run_error(c, "set", self.time, source))
+    }
+
+    /// Reads output `o` into `values` (a String is not read).
     fn read(&mut self, o: usize) -> Result<(), SystemError> {
-        let c = self.plan.outputs[o].component;
-        let (instance, refs) = (&mut self.instances[c], &self.output_refs[o]);
-        let value = match refs.value_type() {
-            ValueType::Real => {
-                let mut v = [0.0];
-                instance.get_reals(refs, &mut v).map(|()| Value::Real(v[0]))
-            }
-            ValueType::Integer => {
-                let mut v = [0];
-                instance
-                    .get_integers(refs, &mut v)
-                    .map(|()| Value::Integer(v[0]))
-            }
-            ValueType::Boolean => {
-                let mut v = [false];
-                instance
-                    .get_booleans(refs, &mut v)
-                    .map(|()| Value::Boolean(v[0]))
-            }
-            ValueType::String => instance
-                .get_strings(refs)
-                .map(|mut v| Value::String(v.remove(0))),
+        let Some(slot) = self.output_slots[o] else {
+            return Ok(());
         };
-        let time = self.time;
-        self.values[o] = value.map_err(|source| self.run_error(c, "get", time, source))?;
+        let c = self.plan.outputs[o].component;
+        self.flush(c)?;
+        let unit = &mut self.units[c];
+        if !unit.fresh {
+            let result = unit.slave.get_outputs(&mut unit.outputs);
+            result.map_err(|source| self.run_error(c, "get", self.time, source))?;
+            self.units[c].fresh = true;
+        }
+        self.values[o] = self.units[c].outputs[slot];
         Ok(())
     }
 
-    /// Sets the input of link `l` from its source's value (converted to the input's unit).
-    fn write(&mut self, l: usize) -> Result<(), SystemError> {
+    /// Gives the input of link `l` its source's value as last read (converted to the
+    /// input's unit).
+    fn write(&mut self, l: usize) {
         let link = &self.plan.links[l];
-        let (instance, refs) = (&mut self.instances[link.component], &self.input_refs[l]);
-        let result = match &self.values[link.from] {
-            Value::Real(v) => {
-                let v = link.conversion.map_or(*v, |c| c.apply(*v));
-                instance.set_reals(refs, &[v])
-            }
-            Value::Integer(v) => instance.set_integers(refs, &[*v]),
-            Value::Boolean(v) => instance.set_booleans(refs, &[*v]),
-            Value::String(v) => instance.set_strings(refs, &[v.as_str()]),
+        let v = self.values[link.from];
+        let v = match (link.value_type, link.conversion) {
+            (ValueType::Real, Some(conversion)) => conversion.apply(v),
+            _ => v,
         };
-        let (c, time) = (link.component, self.time);
-        result.map_err(|source| self.run_error(c, "set", time, source))
+        let unit = &mut self.units[link.component];
+        unit.inputs[self.link_slots[l]] = v;
+        unit.changed = true;
     }
 
     /// Brings the values up to date at the current communication point: Jacobi reads every
@@ -228,7 +251,7 @@ impl SystemSlave {
         }
         match self.plan.algorithm {
             Algorithm::Jacobi => {
-                for o in 0..self.values.len() {
+                for o in 0..self.plan.outputs.len() {
                     self.read(o)?;
                 }
             }
@@ -236,7 +259,7 @@ impl SystemSlave {
                 for i in 0..self.plan.order.len() {
                     match self.plan.order[i] {
                         Node::Output(o) => self.read(o)?,
-                        Node::Link(l) => self.write(l)?,
+                        Node::Link(l) => self.write(l),
                     }
                 }
             }
@@ -252,10 +275,11 @@ impl SystemSlave {
         self.evaluate()?;
         if self.plan.algorithm == Algorithm::Jacobi {
             for l in 0..self.plan.links.len() {
-                self.write(l)?;
+                self.write(l);
             }
         }
-        for c in 0..self.instances.len() {
+        for c in 0..self.units.len() {
+            self.flush(c)?;
             let n = self.plan.components[c].substeps;
             let sub = h / n as f64;
             for i in 0..n {
@@ -264,14 +288,32 @@ impl SystemSlave {
                 } else {
                     (t + i as f64 * sub, sub)
                 };
-                self.instances[c]
-                    .do_step(t_i, h_i, true)
-                    .map_err(|source| self.run_error(c, "fmi2DoStep", t_i, source))?;
+                let result = self.units[c].slave.do_step(t_i, h_i);
+                result.map_err(|source| self.run_error(c, "fmi2DoStep", t_i, source))?;
             }
+            self.units[c].fresh = false;
         }
         self.time = t + h;
         self.evaluated = false;
         Ok(())
+    }
+}
+
+/// Values pass between components as numbers: a String connection between components is
+/// refused, naming it.
+fn check_numeric_links(plan: &SystemPlan) -> Result<(), SystemError> {
+    match plan
+        .links
+        .iter()
+        .find(|l| l.value_type == ValueType::String)
+    {
+        Some(link) => Err(SystemError::Unsupported {
+            what: format!("String connection {}", link.connection),
+            reason: "values pass between components as numbers (Real, Integer, Enumeration, \
+                     Boolean); bind the String as a parameter instead"
+                .into(),
+        }),
+        None => Ok(()),
     }
 }
 
@@ -284,7 +326,8 @@ impl Slave for SystemSlave {
         self.recorded.len()
     }
 
-    /// Sets every component input each external input drives (converted to its unit).
+    /// Gives every component input each external input drives its value (converted to its
+    /// unit); they are set before the component's outputs are read or it steps.
     fn set_inputs(&mut self, u: &[f64]) -> Result<(), SlaveError> {
         if u.len() != self.plan.inputs.len() {
             return Err(format!(
@@ -298,10 +341,9 @@ impl Slave for SystemSlave {
         for (i, &value) in u.iter().enumerate() {
             for (j, target) in self.plan.inputs[i].targets.iter().enumerate() {
                 let v = target.conversion.map_or(value, |c| c.apply(value));
-                let (c, time) = (target.component, self.time);
-                self.instances[c]
-                    .set_reals(&self.external_refs[i][j], &[v])
-                    .map_err(|source| self.run_error(c, "set", time, source))?;
+                let unit = &mut self.units[target.component];
+                unit.inputs[self.external_slots[i][j]] = v;
+                unit.changed = true;
             }
         }
         self.evaluated = false;
@@ -315,24 +357,30 @@ impl Slave for SystemSlave {
     fn get_outputs(&mut self, y: &mut [f64]) -> Result<(), SlaveError> {
         self.evaluate()?;
         for (slot, &(o, _)) in y.iter_mut().zip(&self.recorded) {
-            *slot = match &self.values[o] {
-                Value::Real(v) => *v,
-                Value::Integer(v) => f64::from(*v),
-                Value::Boolean(v) => f64::from(u8::from(*v)),
-                Value::String(_) => unreachable!("String outputs are not recorded"),
-            };
+            *slot = self.values[o];
         }
         Ok(())
     }
 
-    /// `fmi2Reset` of every instance, then parameters and initialization again.
+    /// Every component back to its initial state (`fmi2Reset`, parameters and
+    /// initialization), its input values forgotten.
     fn restart(&mut self) -> Result<(), SlaveError> {
-        for c in 0..self.instances.len() {
-            let time = self.time;
-            self.instances[c]
-                .reset()
-                .map_err(|source| self.run_error(c, "fmi2Reset", time, source))?;
+        for c in 0..self.units.len() {
+            let unit = &mut self.units[c];
+            unit.inputs.fill(UNSET);
+            unit.changed = false;
+            unit.fresh = false;
+            let result = unit.slave.restart();
+            result.map_err(|source| self.run_error(c, "fmi2Reset", self.time, source))?;
         }
-        Ok(self.initialize()?)
+        self.evaluated = false;
+        Ok(())
+    }
+}
+
+impl EndingSlave for SystemSlave {
+    /// [`SystemSlave::terminate`].
+    fn end(&mut self) -> Result<(), SlaveError> {
+        Ok(self.terminate()?)
     }
 }

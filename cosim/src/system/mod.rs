@@ -91,12 +91,14 @@
 //! `--component-step NAME=H` on the command line): it makes N `fmi2DoStep` calls per
 //! communication step, its inputs held; its outputs are exchanged at the t_k only.
 
+mod component;
 mod error;
 mod graph;
 mod master;
 mod plan;
 mod run;
 
+pub use component::{ComponentPorts, ComponentSlave, UNSET};
 pub use error::SystemError;
 pub use master::SystemSlave;
 pub use model_description::units::Conversion;
@@ -104,4 +106,4 @@ pub use plan::{
     Algorithm, ComponentPlan, ExternalInput, InputTarget, Link, Node, OutputPlan, PlanOptions,
     SystemPlan,
 };
-pub use run::{run, RunOptions, SystemRun};
+pub use run::{open_fmus, run, RunOptions, SystemRun, SystemSetup};

@@ -5,8 +5,9 @@ use std::path::Path;
 
 use crate::master::{column_kind, simulate, InputTable, SimulationSpec};
 use fmi_import::Fmu;
+use model_description::ModelDescription;
 use result_files::ColumnKind;
-use ssp;
+use ssp::Ssp;
 
 use super::error::SystemError;
 use super::master::SystemSlave;
@@ -65,16 +66,85 @@ pub struct SystemRun {
     pub step: f64,
 }
 
-/// Runs the system at `path` (an `.ssp` or `.ssd`): all checks of [`SystemPlan::new`] happen
-/// before any FMU is instantiated; the communication grid is that of
-/// [`crate::master::simulate()`] (t_n = start + n·h, a shorter last step if every FMU can
-/// vary its step, outputs recorded at start and after every step).
-pub fn run(path: impl AsRef<Path>, options: &RunOptions) -> Result<SystemRun, SystemError> {
-    let ssp = ssp::read(path)?;
-    let structure = &ssp.structure;
+/// A system read and planned, before any FMU is instantiated: what [`run`] runs, and what
+/// `cosim run --isolate` runs on components in worker processes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SystemSetup {
+    /// The checked plan.
+    pub plan: SystemPlan,
+    /// Start, stop and step (a shorter last step if every FMU can vary its step).
+    pub spec: SimulationSpec,
+    /// What was read or accepted but not applied, one message each.
+    pub warnings: Vec<String>,
+}
+
+impl SystemSetup {
+    /// Plans `ssp` (all checks of [`SystemPlan::new`]) with the model descriptions of its
+    /// components' FMUs (one per component, in order) and the settings of `options`.
+    pub fn new(
+        ssp: &Ssp,
+        descriptions: &[&ModelDescription],
+        options: &RunOptions,
+    ) -> Result<Self, SystemError> {
+        let structure = &ssp.structure;
+        let start = options.start.or(structure.start_time).unwrap_or(0.0);
+        let stop = options.stop.or(structure.stop_time).unwrap_or(start + 1.0);
+        let step = options
+            .step
+            .or_else(|| {
+                descriptions
+                    .iter()
+                    .filter_map(|md| md.default_experiment.as_ref()?.step_size)
+                    .min_by(f64::total_cmp)
+            })
+            .unwrap_or((stop - start) / 500.0);
+        let spec = SimulationSpec {
+            start,
+            stop,
+            step,
+            variable_step: descriptions.iter().all(|md| {
+                md.co_simulation()
+                    .is_some_and(|cs| cs.can_handle_variable_communication_step_size)
+            }),
+        };
+        spec.validate()?;
+        let plan = SystemPlan::new(
+            structure,
+            descriptions,
+            &PlanOptions {
+                algorithm: options.algorithm,
+                step,
+                component_steps: options.component_steps.clone(),
+                external_inputs: options
+                    .input
+                    .as_ref()
+                    .map(|t| t.names().to_vec())
+                    .unwrap_or_default(),
+            },
+        )?;
+        let mut warnings = ssp.warnings.clone();
+        warnings.extend(plan.warnings.iter().cloned());
+        for o in 0..plan.outputs.len() {
+            if column_kind(plan.outputs[o].value_type).is_none() {
+                warnings.push(format!(
+                    "output {} is a String and is not recorded",
+                    plan.output_name(o)
+                ));
+            }
+        }
+        Ok(Self {
+            plan,
+            spec,
+            warnings,
+        })
+    }
+}
+
+/// Opens the FMU of every component of `ssp` (each file once), in component order.
+pub fn open_fmus(ssp: &Ssp) -> Result<Vec<Fmu>, SystemError> {
     let mut opened: HashMap<&Path, Fmu> = HashMap::new();
     let mut fmus = Vec::new();
-    for component in &structure.system.components {
+    for component in &ssp.structure.system.components {
         let fmu = match opened.get(component.path.as_path()) {
             Some(fmu) => fmu.clone(),
             None => {
@@ -89,53 +159,23 @@ pub fn run(path: impl AsRef<Path>, options: &RunOptions) -> Result<SystemRun, Sy
         };
         fmus.push(fmu);
     }
+    Ok(fmus)
+}
+
+/// Runs the system at `path` (an `.ssp` or `.ssd`): all checks of [`SystemPlan::new`] happen
+/// before any FMU is instantiated; the communication grid is that of
+/// [`crate::master::simulate()`] (t_n = start + n·h, a shorter last step if every FMU can
+/// vary its step, outputs recorded at start and after every step).
+pub fn run(path: impl AsRef<Path>, options: &RunOptions) -> Result<SystemRun, SystemError> {
+    let ssp = ssp::read(path)?;
+    let fmus = open_fmus(&ssp)?;
     let descriptions: Vec<_> = fmus.iter().map(Fmu::model_description).collect();
-    let start = options.start.or(structure.start_time).unwrap_or(0.0);
-    let stop = options.stop.or(structure.stop_time).unwrap_or(start + 1.0);
-    let step = options
-        .step
-        .or_else(|| {
-            descriptions
-                .iter()
-                .filter_map(|md| md.default_experiment.as_ref()?.step_size)
-                .min_by(f64::total_cmp)
-        })
-        .unwrap_or((stop - start) / 500.0);
-    let spec = SimulationSpec {
-        start,
-        stop,
-        step,
-        variable_step: fmus.iter().all(|f| {
-            f.co_simulation()
-                .can_handle_variable_communication_step_size
-        }),
-    };
-    spec.validate()?;
-    let plan = SystemPlan::new(
-        structure,
-        &descriptions,
-        &PlanOptions {
-            algorithm: options.algorithm,
-            step,
-            component_steps: options.component_steps.clone(),
-            external_inputs: options
-                .input
-                .as_ref()
-                .map(|t| t.names().to_vec())
-                .unwrap_or_default(),
-        },
-    )?;
-    let mut warnings = ssp.warnings.clone();
-    warnings.extend(plan.warnings.iter().cloned());
-    for o in 0..plan.outputs.len() {
-        if column_kind(plan.outputs[o].value_type).is_none() {
-            warnings.push(format!(
-                "output {} is a String and is not recorded",
-                plan.output_name(o)
-            ));
-        }
-    }
-    let mut slave = SystemSlave::new(plan, &fmus, start, stop)?;
+    let SystemSetup {
+        plan,
+        spec,
+        warnings,
+    } = SystemSetup::new(&ssp, &descriptions, options)?;
+    let mut slave = SystemSlave::new(plan, &fmus, spec.start, spec.stop)?;
     let rows = simulate(&mut slave, options.input.as_ref(), &spec)?;
     slave.terminate()?;
     let names = std::iter::once("time".to_owned())
@@ -149,8 +189,8 @@ pub fn run(path: impl AsRef<Path>, options: &RunOptions) -> Result<SystemRun, Sy
         kinds,
         rows,
         warnings,
-        start,
-        stop,
-        step,
+        start: spec.start,
+        stop: spec.stop,
+        step: spec.step,
     })
 }
