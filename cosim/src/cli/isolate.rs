@@ -41,7 +41,7 @@ pub struct IsolateArgs {
 
 impl IsolateArgs {
     /// How to isolate: this program as the worker, with the timeout.
-    fn isolation(&self) -> anyhow::Result<Isolation> {
+    pub(super) fn isolation(&self) -> anyhow::Result<Isolation> {
         Ok(Isolation {
             program: std::env::current_exe()
                 .context("cannot find the cosim program to isolate the FMU")?,
@@ -55,8 +55,10 @@ impl IsolateArgs {
 pub enum WorkerCommand {
     /// The instance of `cosim simulate ARGS`.
     Simulate(SimulateArgs),
-    /// The plant instance of `cosim ilc ARGS`.
+    /// The plant instance of `cosim ilc ARGS` (also a set's plant of `cosim sweep`).
     Ilc(Box<IlcArgs>),
+    /// One component of `cosim run ARGS --component INDEX`.
+    Run(Box<super::isolate_run::RunWorkerArgs>),
 }
 
 /// `cosim __fmu-worker COMMAND ARGS`: sets the instance up as COMMAND does in process, greets
@@ -73,13 +75,17 @@ pub fn worker(command: &WorkerCommand) -> anyhow::Result<()> {
             Ok((mut slave, records)) => channel.serve(&mut slave, records),
             Err(e) => channel.refuse(&super::report(&e)),
         },
+        WorkerCommand::Run(args) => match super::isolate_run::component_worker(args) {
+            Ok((mut slave, name)) => channel.serve(&mut slave, name),
+            Err(e) => channel.refuse(&super::report(&e)),
+        },
     };
     Ok(served?)
 }
 
 /// The arguments of the worker of this process's command: `__fmu-worker` and this
 /// process's own arguments (the command first).
-fn worker_args() -> Vec<OsString> {
+pub(super) fn worker_args() -> Vec<OsString> {
     std::iter::once(OsString::from(WORKER_COMMAND))
         .chain(std::env::args_os().skip(1))
         .collect()

@@ -12,6 +12,7 @@ mod drift;
 mod ilc;
 mod inspect;
 mod isolate;
+mod isolate_run;
 mod run;
 mod signals;
 mod simulate;
@@ -51,7 +52,7 @@ enum Command {
     SweepMerge(sweep::SweepMergeArgs),
     /// Simulate an SSP 1.0 system (.ssp or .ssd) of FMUs and write all outputs as CSV.
     Run(run::RunArgs),
-    /// The child process of `simulate --isolate` and `ilc --isolate` (internal).
+    /// The child process of `--isolate` (simulate, ilc, run, sweep; internal).
     #[command(name = "__fmu-worker", hide = true, subcommand)]
     FmuWorker(isolate::WorkerCommand),
 }

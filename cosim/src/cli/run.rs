@@ -1,21 +1,24 @@
 //! `cosim run SYSTEM`: simulates an SSP 1.0 system (`.ssp` archive or `.ssd` file) of FMU
 //! components and writes every component output as CSV in FMPy's format (see
-//! [`cosim::system`] for the checks and the algorithms).
+//! [`cosim::system`] for the checks and the algorithms). With `--out FILE` the rows go to
+//! `FILE.partial` as they are computed, renamed to `FILE` when the run completes; with
+//! `--isolate` each component runs in a worker process of its own (`isolate_run`).
 
-use super::simulate::write_output;
+use super::simulate::{simulate_to_file, write_output};
 use super::values::{finite, positive};
 use anyhow::Context;
 use clap::Args;
-use cosim::master::InputTable;
-use cosim::system::{self, Algorithm, RunOptions};
-use result_files::{write_result_csv, RealFormat};
+use cosim::master::{simulate, InputTable};
+use cosim::system::{open_fmus, Algorithm, RunOptions, SystemSetup, SystemSlave};
+use fmi_import::Fmu;
+use result_files::{write_result_csv, ColumnKind, RealFormat};
 use std::path::PathBuf;
 
 /// Arguments of `cosim run`.
 #[derive(Debug, Args)]
 pub struct RunArgs {
     /// The system: an SSP 1.0 archive (.ssp) or a system structure description (.ssd).
-    system: PathBuf,
+    pub(super) system: PathBuf,
     /// Values of the system's input connectors: CSV with a `time` column and one column per
     /// connector, interpolated as by `cosim simulate --input`, converted from the connector's
     /// unit and set at each communication point on every component input it is connected to
@@ -51,6 +54,26 @@ pub struct RunArgs {
     /// each is the shortest text that reads back to the same double, as FMPy 0.3.32 writes it.
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u8).range(1..=17))]
     digits: Option<u8>,
+    #[command(flatten)]
+    isolation: super::isolate::IsolateArgs,
+}
+
+impl RunArgs {
+    /// The settings of the run (the `--input` CSV read).
+    pub(super) fn options(&self) -> anyhow::Result<RunOptions> {
+        Ok(RunOptions {
+            start: self.start,
+            stop: self.stop,
+            step: self.step,
+            algorithm: self.algorithm,
+            component_steps: self.component_steps.clone(),
+            input: self
+                .input
+                .as_deref()
+                .map(InputTable::from_csv)
+                .transpose()?,
+        })
+    }
 }
 
 /// `NAME=H` with H a positive number.
@@ -64,34 +87,63 @@ fn component_step(text: &str) -> Result<(String, f64), String> {
     Ok((name.trim().to_owned(), positive(step)?))
 }
 
-/// Runs the system, prints the warnings to standard error and writes the result.
+/// Runs the system, prints the warnings to standard error and writes the result. An `--out`
+/// file from an earlier run is removed first, so a failing run never leaves it looking like
+/// this run's result.
 pub fn run(args: &RunArgs) -> anyhow::Result<()> {
-    let options = RunOptions {
-        start: args.start,
-        stop: args.stop,
-        step: args.step,
-        algorithm: args.algorithm,
-        component_steps: args.component_steps.clone(),
-        input: args
-            .input
-            .as_deref()
-            .map(InputTable::from_csv)
-            .transpose()?,
-    };
-    let result = system::run(&args.system, &options)
-        .with_context(|| format!("cannot run system {}", args.system.display()))?;
-    for warning in &result.warnings {
+    if let Some(out) = &args.out {
+        atomic_write::remove_if_present(out)
+            .with_context(|| format!("cannot remove the earlier result {}", out.display()))?;
+    }
+    let cannot = || format!("cannot run system {}", args.system.display());
+    let options = args.options()?;
+    let ssp = ssp::read(&args.system).with_context(cannot)?;
+    let (setup, mut slave) = match args.isolation.isolate {
+        true => super::isolate_run::spawn_system(&args.isolation, &ssp, &options),
+        false => in_process(&ssp, &options),
+    }
+    .with_context(cannot)?;
+    for warning in &setup.warnings {
         eprintln!("warning: {warning}");
     }
-    write_output(args.out.as_deref(), |out| {
-        write_result_csv(
-            out,
-            &result.names,
-            &result.kinds,
-            &result.rows,
-            RealFormat::from_digits(args.digits),
-        )
+    let names: Vec<String> = std::iter::once("time".to_owned())
+        .chain(slave.output_names())
+        .collect();
+    let kinds: Vec<ColumnKind> = std::iter::once(ColumnKind::Real)
+        .chain(slave.output_kinds())
+        .collect();
+    let format = RealFormat::from_digits(args.digits);
+    let (input, spec) = (options.input.as_ref(), &setup.spec);
+    match args.out.as_deref() {
+        Some(path) => {
+            simulate_to_file(&mut slave, input, spec, path, &names, &kinds, format)
+                .with_context(cannot)?;
+        }
+        None => {
+            let rows = simulate(&mut slave, input, spec).with_context(cannot)?;
+            write_output(None, |out| {
+                write_result_csv(out, &names, &kinds, &rows, format)
+            })?;
+        }
+    }
+    // The results are complete before the components are terminated: a failure (or a
+    // crash) there is reported without losing them.
+    let shown = args
+        .out
+        .as_ref()
+        .map_or("standard output".to_owned(), |p| p.display().to_string());
+    slave.terminate().with_context(|| {
+        format!("the simulation completed and its results are in {shown}, but ending it failed")
     })
+}
+
+/// The system of `ssp` with its components in this process.
+fn in_process(ssp: &ssp::Ssp, options: &RunOptions) -> anyhow::Result<(SystemSetup, SystemSlave)> {
+    let fmus = open_fmus(ssp)?;
+    let descriptions: Vec<_> = fmus.iter().map(Fmu::model_description).collect();
+    let setup = SystemSetup::new(ssp, &descriptions, options)?;
+    let slave = SystemSlave::new(setup.plan.clone(), &fmus, setup.spec.start, setup.spec.stop)?;
+    Ok((setup, slave))
 }
 
 #[cfg(test)]

@@ -138,7 +138,7 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
 /// Simulates with each row written to `path.partial` as it is computed, renamed to `path`
 /// when the run completes (an older `path` is removed first). A failed run names the
 /// partial file that keeps its rows.
-fn simulate_to_file(
+pub(super) fn simulate_to_file(
     slave: &mut dyn Slave,
     input: Option<&InputTable>,
     spec: &SimulationSpec,

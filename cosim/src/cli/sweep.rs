@@ -6,7 +6,7 @@ use super::values::{at_least_one, law_param, positive};
 use anyhow::Context;
 use clap::Args;
 use cosim::master::{Friction, Laws};
-use cosim::sweep::{run_sweep, worker_count, SweepPlan, SweepRun};
+use cosim::sweep::{in_process, run_sweep_on, worker_count, SweepPlan, SweepRun};
 use fmi_import::Fmu;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use param_sweep::{
@@ -76,6 +76,8 @@ pub struct SweepArgs {
     /// written.
     #[arg(long, value_name = "DIR", default_value = "results/sweep")]
     out: PathBuf,
+    #[command(flatten)]
+    isolation: super::isolate::IsolateArgs,
 }
 
 /// Arguments of `cosim sweep-merge`.
@@ -142,7 +144,14 @@ pub fn run(args: &SweepArgs, laws: &Laws) -> anyhow::Result<()> {
     );
     let bar = progress(count);
     let running = Instant::now();
-    let outcomes = run_sweep(&fmu, &plan, laws, shard, jobs, &|_| bar.inc(1))?;
+    let done = |_: &_| bar.inc(1);
+    let outcomes = match args.isolation.isolate {
+        true => {
+            let plants = super::isolate_run::sweep_plants(&args.isolation, args.fmu.clone())?;
+            run_sweep_on(&fmu, &plan, laws, shard, jobs, &plants, &done)?
+        }
+        false => run_sweep_on(&fmu, &plan, laws, shard, jobs, &in_process(&fmu), &done)?,
+    };
     let seconds = running.elapsed().as_secs_f64();
     bar.finish_and_clear();
     // One line for users sizing batch jobs (and for `cargo xtask bench`, which reads it).

@@ -2,9 +2,10 @@
 
 use super::target::Target;
 use crate::master::{
-    arm_experiment_with_law, arm_sensitivity_model, law_params, set_law_param, ArmIlcConfig,
-    FiniteDifference, Friction, LawSpec, Laws, Restart,
+    arm_controller, arm_sensitivity_model, arm_slave, law_params, run_records, set_law_param,
+    ArmIlcConfig, EndingSlave, FiniteDifference, Friction, IlcExperiment, LawSpec, Laws, Restart,
 };
+use anyhow::Context;
 use controller::{grid_steps, IlcSettings, PaperTrajectory, Trajectory};
 use fmi_import::Fmu;
 use param_sweep::SetOutcome;
@@ -34,6 +35,23 @@ pub struct SweepRun {
     pub step: f64,
     /// Largest error_l1(final)/error_l1(1) that counts as converged.
     pub converged_ratio: f64,
+}
+
+/// Where the plant instance of a set lives: called with the set's instance name
+/// (`set<index>`) and its experiment, it returns the initialized plant (TwoLinkArm contract,
+/// the paper's trajectory, [`arm_slave`]'s set-up), in this process ([`in_process`]) or, for
+/// `cosim sweep --isolate`, in a worker process.
+pub type PlantHost<'a> =
+    dyn Fn(&str, &ArmIlcConfig) -> anyhow::Result<Box<dyn EndingSlave>> + Sync + 'a;
+
+/// The [`PlantHost`] of plants instantiated from `fmu` in this process.
+pub fn in_process(
+    fmu: &Fmu,
+) -> impl Fn(&str, &ArmIlcConfig) -> anyhow::Result<Box<dyn EndingSlave>> + Sync + '_ {
+    move |name, config| {
+        let slave = arm_slave(fmu, name, &PaperTrajectory::new(), config)?;
+        Ok(Box::new(slave) as Box<dyn EndingSlave>)
+    }
 }
 
 /// A checked sweep: the spec with every parameter resolved against the FMU and the
@@ -156,10 +174,18 @@ impl SweepPlan {
     /// from `laws`: all trials, or until set-up or a trial fails (recorded in the outcome,
     /// not returned as an error).
     pub fn run_set(&self, fmu: &Fmu, laws: &Laws, index: u64) -> SetOutcome {
+        self.run_set_on(fmu, laws, index, &in_process(fmu))
+    }
+
+    /// [`SweepPlan::run_set`] with the plant from `plants` (`fmu` gives the run settings the
+    /// memory records and, for norm-optimal ILC, the model instances, which stay in this
+    /// process). The plant is ended (fmi2Terminate) after the last trial; a failure there
+    /// fails the set, its trials kept.
+    pub fn run_set_on(&self, fmu: &Fmu, laws: &Laws, index: u64, plants: &PlantHost) -> SetOutcome {
         let values = self.values(index);
         let mut error_l1 = Vec::with_capacity(self.spec.trials as usize);
         let failure = self
-            .try_run_set(fmu, laws, index, &values, &mut error_l1)
+            .try_run_set(fmu, laws, index, &values, plants, &mut error_l1)
             .err()
             .map(|e| format!("{e:#}").replace(['\n', '\r'], " "));
         SetOutcome {
@@ -178,6 +204,7 @@ impl SweepPlan {
         laws: &Laws,
         index: u64,
         values: &[f64],
+        plants: &PlantHost,
         error_l1: &mut Vec<f64>,
     ) -> anyhow::Result<()> {
         let config = self.config(values);
@@ -185,8 +212,9 @@ impl SweepPlan {
         let name = format!("set{index}");
         let trajectory = self.trajectory.clone();
         let needs_model = law.needs_sensitivity();
-        let mut experiment =
-            arm_experiment_with_law(fmu, &name, trajectory.clone(), &config, law, None)?;
+        let records = run_records(fmu, &config)?;
+        let controller = arm_controller(trajectory.clone(), &config, records, law, None)?;
+        let mut experiment = IlcExperiment::new(plants(&name, &config)?, controller)?;
         if needs_model {
             // The sets already run in parallel: one worker per set's G, the set's own plant
             // (with its swept parameters) as the model.
@@ -211,10 +239,14 @@ impl SweepPlan {
             }
             Ok::<(), Infallible>(())
         })?;
-        match non_finite {
-            Some((trial, e)) => anyhow::bail!("trial {trial}: error_l1 is {e}"),
-            None => Ok(()),
+        if let Some((trial, e)) = non_finite {
+            anyhow::bail!("trial {trial}: error_l1 is {e}");
         }
+        experiment
+            .slave_mut()
+            .end()
+            .map_err(|e| anyhow::anyhow!(e))
+            .context("the trials completed, but ending the plant failed")
     }
 }
 
@@ -264,6 +296,19 @@ pub fn run_sweep(
     jobs: usize,
     done: &(dyn Fn(&SetOutcome) + Sync),
 ) -> Result<Vec<SetOutcome>, SweepError> {
+    run_sweep_on(fmu, plan, laws, shard, jobs, &in_process(fmu), done)
+}
+
+/// [`run_sweep`] with each set's plant from `plants` ([`SweepPlan::run_set_on`]).
+pub fn run_sweep_on(
+    fmu: &Fmu,
+    plan: &SweepPlan,
+    laws: &Laws,
+    shard: Shard,
+    jobs: usize,
+    plants: &PlantHost,
+    done: &(dyn Fn(&SetOutcome) + Sync),
+) -> Result<Vec<SetOutcome>, SweepError> {
     if jobs == 0 {
         return Err(SweepError::Option {
             option: "--jobs 0".into(),
@@ -284,7 +329,7 @@ pub fn run_sweep(
             .par_iter()
             .with_max_len(1)
             .map(|&i| {
-                let outcome = plan.run_set(fmu, laws, i);
+                let outcome = plan.run_set_on(fmu, laws, i, plants);
                 done(&outcome);
                 outcome
             })
