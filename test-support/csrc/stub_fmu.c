@@ -21,7 +21,8 @@
  * pointer there instead (SIGSEGV), -DSTUB_HANG_IN_DOSTEP=T never returns from it (it waits
  * for a signal), -DSTUB_FREE_ABORT aborts in fmi2FreeInstance. -DSTUB_FROM_RUN=N makes the
  * three DoStep switches act only from the N-th run on (a run starts with each fmi2DoStep from
- * the start time of fmi2SetupExperiment, e.g. each trial of an ILC experiment; default 1).
+ * the start time of fmi2SetupExperiment, e.g. each trial of an ILC experiment; default 1), and
+ * -DSTUB_ONLY_IF_DQ2_0=V only in an instance whose arm parameter dq2_0 is V (one set of a sweep).
  *
  * A two-joint "arm" (Real value references 10-19, the TwoLinkArm contract that `cosim ilc`
  * drives): inputs tau1, tau2 (10, 11), outputs q1, q2 (12, 13) and dq1, dq2 (14, 15),
@@ -446,6 +447,9 @@ EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolea
 #endif
     if (t == s->start) s->runs++;
     int misbehave = s->runs >= STUB_FROM_RUN;
+#ifdef STUB_ONLY_IF_DQ2_0
+    misbehave = misbehave && s->data.dq0[1] == STUB_ONLY_IF_DQ2_0;
+#endif
     (void)misbehave;
 #ifdef STUB_EXIT_IN_DOSTEP
     if (misbehave && t + h > STUB_EXIT_IN_DOSTEP) exit(0);

@@ -57,8 +57,8 @@ fn summary_trials(dir: &Path) -> Vec<u64> {
         .collect()
 }
 
-/// The processes whose command line mentions `needle`.
-fn processes_mentioning(needle: &str) -> Vec<String> {
+/// The worker processes whose command line mentions `needle`.
+pub(crate) fn processes_mentioning(needle: &str) -> Vec<String> {
     let mut found = Vec::new();
     for entry in std::fs::read_dir("/proc").unwrap().flatten() {
         if let Ok(cmdline) = std::fs::read(entry.path().join("cmdline")) {

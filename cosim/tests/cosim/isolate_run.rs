@@ -1,0 +1,222 @@
+//! `cosim run --isolate`: each component of a system runs in a child process of its own
+//! (`cosim __fmu-worker run ARGS --component INDEX`). The result equals the in-process run's
+//! byte for byte under both algorithms; a component that crashes or hangs is named with its
+//! FMU, the function and the signal (or the timeout), and the rows computed so far are kept
+//! in `--out`'s `.partial` file, with no process and no unpacked FMU left.
+
+use crate::isolate_ilc::processes_mentioning;
+use crate::system_fixtures::*;
+
+use std::os::unix::process::ExitStatusExt;
+use std::path::Path;
+use std::process::{Command, Output};
+use std::time::Duration;
+
+use test_support::stub::{compile_stub, stub_description, stub_fmu_with, stub_library};
+
+/// `cosim run SYSTEM --out OUT extra` in `dir` with TMPDIR `dir/tmp`, ended by the test (and
+/// failed) if it runs longer than a minute.
+fn run(system: &Path, dir: &Path, out: &str, extra: &[&str]) -> (Output, Duration) {
+    let tmp = dir.join("tmp");
+    std::fs::create_dir_all(&tmp).unwrap();
+    let mut command = Command::new(env!("CARGO_BIN_EXE_cosim"));
+    command
+        .arg("run")
+        .arg(system)
+        .args(["--out", out])
+        .args(extra)
+        .current_dir(dir)
+        .env("TMPDIR", &tmp);
+    crate::cosim_cli::within(Duration::from_secs(60), &mut command)
+}
+
+/// Asserts exit status 0 and returns the bytes of `dir/out`.
+fn result(dir: &Path, out: &str, (output, _): (Output, Duration)) -> Vec<u8> {
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(0), "{stderr}");
+    std::fs::read(dir.join(out)).unwrap()
+}
+
+#[test]
+fn an_isolated_run_equals_the_in_process_run_byte_for_byte() {
+    let Some(fmu) = two_link_arm(module_path!()) else {
+        return;
+    };
+    let arm = std::fs::read(&fmu).unwrap();
+    let examples = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples");
+    let two_arms = SystemDir::new(
+        &String::from_utf8(example("SystemStructure.ssd")).unwrap(),
+        &[
+            ("arm_b.ssv", &example("arm_b.ssv")),
+            ("resources/TwoLinkArm.fmu", &arm),
+        ],
+    );
+    let dir = two_arms.dir.path();
+    // Two arms, B driven by A's friction torques: Jacobi delays them by a step, Gauss-Seidel
+    // does not, so the two algorithms give different results, each the same isolated.
+    let mut by_algorithm = Vec::new();
+    for algorithm in ["jacobi", "gauss-seidel"] {
+        let args = ["--stop", "0.2", "--step", "1e-3", "--algorithm", algorithm];
+        let in_process = result(dir, "in.csv", run(&two_arms.ssd(), dir, "in.csv", &args));
+        let isolated: Vec<&str> = args.iter().copied().chain(["--isolate"]).collect();
+        let iso = result(
+            dir,
+            "iso.csv",
+            run(&two_arms.ssd(), dir, "iso.csv", &isolated),
+        );
+        assert_eq!(iso, in_process, "{algorithm}: the isolated result differs");
+        let text = String::from_utf8(iso).unwrap();
+        assert_eq!(text.lines().count(), 202, "header and t = 0 … 0.2");
+        by_algorithm.push(text);
+    }
+    assert_ne!(by_algorithm[0], by_algorithm[1], "Jacobi's delay shows");
+    // External inputs from a CSV, set on the isolated component.
+    let driven = SystemDir::new(
+        &std::fs::read_to_string(examples.join("driven_arm.ssd")).unwrap(),
+        &[
+            (
+                "driven_arm.csv",
+                &std::fs::read(examples.join("driven_arm.csv")).unwrap(),
+            ),
+            ("resources/TwoLinkArm.fmu", &arm),
+        ],
+    );
+    let dir = driven.dir.path();
+    let args = ["--input", "driven_arm.csv", "--stop", "0.6"];
+    let in_process = result(dir, "in.csv", run(&driven.ssd(), dir, "in.csv", &args));
+    let isolated: Vec<&str> = args.iter().copied().chain(["--isolate"]).collect();
+    let iso = result(
+        dir,
+        "iso.csv",
+        run(&driven.ssd(), dir, "iso.csv", &isolated),
+    );
+    assert_eq!(iso, in_process, "driven arm: the isolated result differs");
+    // The arm stays put until t = 0.5 s (examples/README.md), then moves: the input reached it.
+    let q1: Vec<f64> = String::from_utf8(iso)
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(1).unwrap().parse().unwrap())
+        .collect();
+    assert!(
+        (q1[q1.len() - 1] - q1[0]).abs() > 1e-6,
+        "q1 {} … {}",
+        q1[0],
+        q1[q1.len() - 1]
+    );
+}
+
+/// A → B: the sound Stub A (u bound to 2, so A.x = 2 t) drives B's input with A.x; B is the
+/// Stub compiled with `defines`, as `dir/resources/b.fmu`. Returns the SSD.
+fn stub_chain(dir: &Path, defines: &[&str]) -> std::path::PathBuf {
+    let connectors = [("x", "output"), ("u", "input")];
+    let binding = inline_binding("", &parameter("u", "Real", "2", None));
+    let text = ssd(
+        &format!(
+            "<ssd:Elements>{}{}</ssd:Elements><ssd:Connections>{}</ssd:Connections>",
+            component(
+                "A",
+                "resources/a.fmu",
+                &connectors,
+                &format!("<ssd:ParameterBindings>{binding}</ssd:ParameterBindings>")
+            ),
+            component("B", "resources/b.fmu", &connectors, ""),
+            connection("A", "x", "B", "u"),
+        ),
+        "",
+    );
+    let resources = dir.join("resources");
+    std::fs::create_dir_all(&resources).unwrap();
+    stub_fmu_with(&resources, "a.fmu", &stub_description(), stub_library());
+    let library = compile_stub(defines);
+    stub_fmu_with(&resources, "b.fmu", &stub_description(), &library);
+    std::fs::write(dir.join("system.ssd"), text).unwrap();
+    dir.join("system.ssd")
+}
+
+/// Asserts that `out.csv.partial` holds the header and the rows t = 0 … 0.05 (A.x = 2 t),
+/// that `out.csv` does not exist, that TMPDIR is empty and that no worker of `dir` runs.
+fn assert_rows_kept_and_cleaned_up(dir: &Path) {
+    let partial = std::fs::read_to_string(dir.join("out.csv.partial")).unwrap();
+    let lines: Vec<&str> = partial.lines().collect();
+    assert_eq!(lines.len(), 7, "header and t = 0 … 0.05: {partial}");
+    let last: Vec<f64> = lines[6].split(',').map(|c| c.parse().unwrap()).collect();
+    assert!(
+        (last[0] - 0.05).abs() < 1e-12 && (last[1] - 0.1).abs() < 1e-12,
+        "{partial}"
+    );
+    assert!(!dir.join("out.csv").exists());
+    let left: Vec<_> = std::fs::read_dir(dir.join("tmp")).unwrap().collect();
+    assert!(left.is_empty(), "left in TMPDIR: {left:?}");
+    let workers = processes_mentioning(&dir.display().to_string());
+    assert!(workers.is_empty(), "workers left: {workers:?}");
+}
+
+#[test]
+fn a_segfaulting_component_is_named_and_the_rows_are_kept() {
+    let dir = tempfile::tempdir().unwrap();
+    let system = stub_chain(dir.path(), &["-DSTUB_CRASH_IN_DOSTEP=0.055"]);
+    let args = ["--stop", "0.1", "--step", "0.01"];
+    // In process the crash is cosim's own; the rows reached the partial file all the same.
+    let (output, _) = run(&system, dir.path(), "out.csv", &args);
+    assert_eq!(
+        output.status.signal(),
+        Some(11),
+        "cosim died by the FMU's SIGSEGV"
+    );
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("out.csv.partial"))
+            .unwrap()
+            .lines()
+            .count(),
+        7
+    );
+    for entry in std::fs::read_dir(dir.path().join("tmp")).unwrap() {
+        std::fs::remove_dir_all(entry.unwrap().path()).unwrap();
+    }
+    let isolated: Vec<&str> = args.iter().copied().chain(["--isolate"]).collect();
+    let (output, _) = run(&system, dir.path(), "out.csv", &isolated);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("the rows computed so far are in out.csv.partial")
+            && stderr.contains("component 'B' failed in get at t = 0.06")
+            && stderr.contains("the isolated process of FMU")
+            && stderr.contains("b.fmu died in fmi2DoStep (t = 0.05")
+            && stderr.contains("killed by signal 11 (SIGSEGV)"),
+        "{stderr}"
+    );
+    assert_rows_kept_and_cleaned_up(dir.path());
+}
+
+#[test]
+fn a_hanging_component_is_ended_by_the_call_timeout() {
+    let dir = tempfile::tempdir().unwrap();
+    let system = stub_chain(dir.path(), &["-DSTUB_HANG_IN_DOSTEP=0.055"]);
+    let args = [
+        "--stop",
+        "0.1",
+        "--step",
+        "0.01",
+        "--algorithm",
+        "gauss-seidel",
+    ];
+    let isolated: Vec<&str> = args
+        .iter()
+        .copied()
+        .chain(["--isolate", "--call-timeout", "0.5"])
+        .collect();
+    let (output, elapsed) = run(&system, dir.path(), "out.csv", &isolated);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("component 'B' failed in")
+            && stderr.contains("b.fmu: fmi2DoStep (t = 0.05) exceeded --call-timeout 0.5 s"),
+        "{stderr}"
+    );
+    assert!(
+        elapsed >= Duration::from_millis(500) && elapsed < Duration::from_secs(20),
+        "{elapsed:?}"
+    );
+    assert_rows_kept_and_cleaned_up(dir.path());
+}

@@ -1,0 +1,129 @@
+//! `cosim sweep --isolate`: each parameter set's plant runs in a child process (the plant
+//! worker of `cosim ilc`). The sweep's files equal the in-process sweep's byte for byte; a
+//! set whose FMU crashes fails that set alone, with the function and the signal in
+//! sweep.csv, while the others complete as in process.
+
+use crate::isolate_ilc::processes_mentioning;
+
+use std::os::unix::process::ExitStatusExt;
+use std::path::Path;
+use std::process::{Command, Output};
+use std::time::Duration;
+
+use test_support::stub::{compile_stub, stub_arm_description, stub_fmu_with};
+
+/// `cosim sweep --fmu FMU --out OUT extra` in `dir` with TMPDIR `dir/tmp`, ended by the test
+/// (and failed) if it runs longer than a minute.
+fn sweep(fmu: &Path, dir: &Path, out: &str, extra: &[&str]) -> Output {
+    let tmp = dir.join("tmp");
+    std::fs::create_dir_all(&tmp).unwrap();
+    let mut command = Command::new(env!("CARGO_BIN_EXE_cosim"));
+    command
+        .arg("sweep")
+        .arg("--fmu")
+        .arg(fmu)
+        .args(["--out", out])
+        .args(extra)
+        .current_dir(dir)
+        .env("TMPDIR", &tmp);
+    crate::cosim_cli::within(Duration::from_secs(60), &mut command).0
+}
+
+/// Asserts exit status 0 and returns `dir/out/sweep.csv` and `sweep.json`.
+fn files(dir: &Path, out: &str, output: &Output) -> (String, String) {
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(0), "{stderr}");
+    let read = |file: &str| std::fs::read_to_string(dir.join(out).join(file)).unwrap();
+    (read("sweep.csv"), read("sweep.json"))
+}
+
+/// The cells of a sweep.csv row by column name.
+fn cell<'a>(csv: &'a str, row: usize, column: &str) -> &'a str {
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let j = header.iter().position(|h| *h == column).unwrap();
+    lines.nth(row).unwrap().split(',').nth(j).unwrap_or("")
+}
+
+#[test]
+fn an_isolated_sweep_equals_the_in_process_sweep() {
+    let Some(fmu) = test_support::two_link_arm(module_path!()) else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let args = ["--param", "m1=5,6", "--trials", "3", "--jobs", "2"];
+    let in_process = files(dir.path(), "in", &sweep(&fmu, dir.path(), "in", &args));
+    let isolated: Vec<&str> = args
+        .iter()
+        .copied()
+        .chain(["--isolate", "--call-timeout", "30"])
+        .collect();
+    let iso = files(
+        dir.path(),
+        "iso",
+        &sweep(&fmu, dir.path(), "iso", &isolated),
+    );
+    assert_eq!(iso.0, in_process.0, "sweep.csv differs");
+    assert_eq!(iso.1, in_process.1, "sweep.json differs");
+    for row in 0..2 {
+        assert_eq!(cell(&iso.0, row, "failure"), "", "{}", iso.0);
+        // The learning works through the workers: error_l1 falls over the 3 trials.
+        let first: f64 = cell(&iso.0, row, "error_l1_trial1").parse().unwrap();
+        let last: f64 = cell(&iso.0, row, "error_l1_final").parse().unwrap();
+        assert!(last < first, "{}", iso.0);
+    }
+    let left: Vec<_> = std::fs::read_dir(dir.path().join("tmp")).unwrap().collect();
+    assert!(left.is_empty(), "left in TMPDIR: {left:?}");
+}
+
+#[test]
+fn a_set_whose_fmu_crashes_fails_alone() {
+    // The Stub arm (q'' = tau) that segfaults in fmi2DoStep past t = 0.1, but only in the
+    // instance whose dq2_0 is 0.5: the second of the sets dq2_0 = 0, 0.5.
+    let dir = tempfile::tempdir().unwrap();
+    let library = compile_stub(&["-DSTUB_CRASH_IN_DOSTEP=0.105", "-DSTUB_ONLY_IF_DQ2_0=0.5"]);
+    let fmu = stub_fmu_with(dir.path(), "Arm.fmu", &stub_arm_description(), &library);
+    let args = ["--friction", "normal", "--step", "0.01", "--trials", "2"];
+    let both: Vec<&str> = args
+        .iter()
+        .copied()
+        .chain(["--param", "dq2_0=0,0.5", "--jobs", "2"])
+        .collect();
+    // In process the crash takes the whole sweep down.
+    let output = sweep(&fmu, dir.path(), "in", &both);
+    assert_eq!(
+        output.status.signal(),
+        Some(11),
+        "cosim died by the FMU's SIGSEGV"
+    );
+    for entry in std::fs::read_dir(dir.path().join("tmp")).unwrap() {
+        std::fs::remove_dir_all(entry.unwrap().path()).unwrap();
+    }
+    let isolated: Vec<&str> = both.iter().copied().chain(["--isolate"]).collect();
+    let (csv, _) = files(
+        dir.path(),
+        "iso",
+        &sweep(&fmu, dir.path(), "iso", &isolated),
+    );
+    let failure = cell(&csv, 1, "failure");
+    assert!(
+        failure.contains("of trial 1")
+            && failure.contains("Arm.fmu died in fmi2DoStep (t = 0.1)")
+            && failure.contains("killed by signal 11 (SIGSEGV)"),
+        "{csv}"
+    );
+    assert_eq!(cell(&csv, 1, "error_l1_final"), "", "{csv}");
+    // Set 0 completed, with what the in-process sweep of set 0 alone computes.
+    let alone: Vec<&str> = args.iter().copied().chain(["--param", "dq2_0=0"]).collect();
+    let (reference, _) = files(
+        dir.path(),
+        "alone",
+        &sweep(&fmu, dir.path(), "alone", &alone),
+    );
+    assert_eq!(csv.lines().nth(1), reference.lines().nth(1), "{csv}");
+    assert_eq!(cell(&csv, 0, "failure"), "");
+    let left: Vec<_> = std::fs::read_dir(dir.path().join("tmp")).unwrap().collect();
+    assert!(left.is_empty(), "left in TMPDIR: {left:?}");
+    let workers = processes_mentioning(&dir.path().display().to_string());
+    assert!(workers.is_empty(), "workers left: {workers:?}");
+}
