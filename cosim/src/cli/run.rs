@@ -46,7 +46,8 @@ pub struct RunArgs {
     /// org.ilcosim ComponentStep annotation).
     #[arg(long = "component-step", value_name = "NAME=H", value_parser = component_step)]
     component_steps: Vec<(String, f64)>,
-    /// Output CSV file (default: standard output), written atomically. Columns:
+    /// Output CSV file (default: standard output): each row is written to FILE.partial as it
+    /// is computed, and the file is renamed to FILE when the run completes. Columns:
     /// time, then COMPONENT.VARIABLE for every output of every component.
     #[arg(long, value_name = "CSV")]
     out: Option<PathBuf>,

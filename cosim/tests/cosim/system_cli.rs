@@ -212,7 +212,8 @@ fn run_takes_the_system_inputs_from_a_csv_like_the_library() {
         &["system connector 'torque' (input)", "has no value"],
     );
     // A column that is no input connector, and a bad cell, each fail naming the problem;
-    // the result of the good run stays as it was.
+    // the result of the good run is removed, so that it cannot pass for theirs (as
+    // `cosim simulate` removes an earlier --out).
     for (name, csv, want) in [
         (
             "typo.csv",
@@ -225,6 +226,7 @@ fn run_takes_the_system_inputs_from_a_csv_like_the_library() {
         let stderr = String::from_utf8_lossy(&output.stderr);
         assert_eq!(output.status.code(), Some(1), "{stderr}");
         assert!(stderr.contains(want), "{stderr}");
-        assert_eq!(std::fs::read_to_string(&out).unwrap(), result);
+        assert!(!out.exists(), "the earlier result is left as {}", out.display());
+        std::fs::write(&out, &result).unwrap();
     }
 }

@@ -16,7 +16,7 @@ use system_fixtures::*;
 use test_support::stub::{stub_fmu_with, stub_library, STUB_CO_SIMULATION, STUB_GUID};
 
 /// The Stub with x (Real output), u (Real input), the Integer pair ni → no, the Boolean pair
-/// bi → bo and a String output `label`.
+/// bi → bo, a String output `label` and a String input `tag`.
 fn mixed_description() -> String {
     format!(
         r#"<?xml version="1.0" encoding="UTF-8"?>
@@ -30,6 +30,7 @@ fn mixed_description() -> String {
     <ScalarVariable name="bi" valueReference="0" causality="input" variability="discrete"><Boolean start="false"/></ScalarVariable>
     <ScalarVariable name="bo" valueReference="0" causality="output" variability="discrete" initial="exact"><Boolean start="false"/></ScalarVariable>
     <ScalarVariable name="label" valueReference="0" causality="output" variability="discrete" initial="exact"><String start="stub"/></ScalarVariable>
+    <ScalarVariable name="tag" valueReference="0" causality="input" variability="discrete"><String start="stub"/></ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -47,6 +48,11 @@ fn mixed_description() -> String {
 /// A → B: A's Integer, Boolean and Real outputs drive B's inputs; A's inputs are bound to
 /// ni = 3, bi = true, u = 2 (so A.x = 2 t).
 fn mixed_system() -> String {
+    mixed_system_with("")
+}
+
+/// [`mixed_system`] with `more` connections.
+fn mixed_system_with(more: &str) -> String {
     let connectors = [
         ("x", "output"),
         ("u", "input"),
@@ -55,6 +61,7 @@ fn mixed_system() -> String {
         ("bi", "input"),
         ("bo", "output"),
         ("label", "output"),
+        ("tag", "input"),
     ];
     let binding = inline_binding(
         "",
@@ -67,7 +74,7 @@ fn mixed_system() -> String {
     );
     ssd(
         &format!(
-            "<ssd:Elements>{}{}</ssd:Elements><ssd:Connections>{}{}{}</ssd:Connections>",
+            "<ssd:Elements>{}{}</ssd:Elements><ssd:Connections>{}{}{}{more}</ssd:Connections>",
             component(
                 "A",
                 "resources/stub.fmu",
@@ -86,6 +93,20 @@ fn mixed_system() -> String {
 /// `cosim run` of the mixed system over [0, 0.3] with h = 0.1 and `extra` arguments:
 /// (the CSV's lines, standard error).
 fn run_mixed(algorithm: &str, extra: &[&str]) -> (Vec<String>, String) {
+    let (output, csv) = run_system(&mixed_system(), algorithm, extra);
+    let stderr = String::from_utf8_lossy(&output.stderr).into_owned();
+    assert!(output.status.success(), "{stderr}");
+    let csv = csv.unwrap();
+    (csv.lines().map(str::to_owned).collect(), stderr)
+}
+
+/// `cosim run` of `system` (on the mixed Stub) over [0, 0.3] with h = 0.1 and `extra`
+/// arguments: its output and the result CSV, if written.
+fn run_system(
+    system: &str,
+    algorithm: &str,
+    extra: &[&str],
+) -> (std::process::Output, Option<String>) {
     let fmu_dir = tempfile::tempdir().unwrap();
     let fmu = stub_fmu_with(
         fmu_dir.path(),
@@ -94,7 +115,7 @@ fn run_mixed(algorithm: &str, extra: &[&str]) -> (Vec<String>, String) {
         stub_library(),
     );
     let dir = SystemDir::new(
-        &mixed_system(),
+        system,
         &[("resources/stub.fmu", &std::fs::read(fmu).unwrap())],
     );
     let out = dir.dir.path().join("result.csv");
@@ -107,10 +128,7 @@ fn run_mixed(algorithm: &str, extra: &[&str]) -> (Vec<String>, String) {
         .arg(&out)
         .output()
         .unwrap();
-    let stderr = String::from_utf8_lossy(&output.stderr).into_owned();
-    assert!(output.status.success(), "{stderr}");
-    let csv = std::fs::read_to_string(&out).unwrap();
-    (csv.lines().map(str::to_owned).collect(), stderr)
+    (output, std::fs::read_to_string(&out).ok())
 }
 
 /// The cells of column `name` of a CSV's `lines`.
@@ -161,4 +179,19 @@ fn integer_and_boolean_cells_ignore_digits_and_follow_gauss_seidel() {
     assert_eq!(cells(&lines, "B.bo"), ["True", "True", "True", "True"]);
     // --digits shapes the Reals only: the time column with 17 digits.
     assert_eq!(cells(&lines, "time")[1], "0.10000000000000001");
+}
+
+#[test]
+fn a_string_connection_between_components_is_refused_by_name() {
+    for isolate in [&[][..], &["--isolate"][..]] {
+        let system = mixed_system_with(&connection("A", "label", "B", "tag"));
+        let (output, _) = run_system(&system, "jacobi", isolate);
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(1), "{stderr}");
+        assert!(
+            stderr.contains("String connection A.label -> B.tag is not supported")
+                && stderr.contains("values pass between components as numbers"),
+            "{isolate:?}: {stderr}"
+        );
+    }
 }
