@@ -1,8 +1,10 @@
-//! `--isolate` and `--call-timeout` of `cosim simulate` and `cosim ilc`: the FMU instance
-//! lives in a child process, this program run as `cosim __fmu-worker COMMAND ARGS` (the
-//! command's own arguments, parsed again), served by [`slave_host::isolate::WorkerChannel`] and
-//! driven by [`slave_host::isolate::IsolatedSlave`]. What each command's worker builds and tells
-//! the master is here; the protocol and the process handling are in [`slave_host::isolate`].
+//! `--isolate` and `--call-timeout` of `cosim simulate`, `cosim ilc`, `cosim run` and
+//! `cosim sweep`: the FMU instance lives in a child process, this program run as
+//! `cosim __fmu-worker COMMAND ARGS` (the command's own arguments, parsed again), served by
+//! [`slave_host::isolate::WorkerChannel`] and driven by [`slave_host::isolate::IsolatedSlave`].
+//! What the workers of simulate and ilc build and tell the master is here, those of run and
+//! sweep in `isolate_run`; the protocol and the process handling are in
+//! [`slave_host::isolate`].
 
 use super::ilc::IlcArgs;
 use super::simulate::{prepare, Prepared, SimulateArgs};
@@ -24,12 +26,15 @@ pub const WORKER_COMMAND: &str = "__fmu-worker";
 /// `--isolate` and `--call-timeout`.
 #[derive(Debug, Clone, Args)]
 pub struct IsolateArgs {
-    /// Run the FMU instance in a child process (this program, talking over pipes): a crash,
+    /// Run each FMU instance in a child process (this program, talking over pipes): a crash,
     /// abort or exit of the FMU becomes an error naming the FMU, the function and the
-    /// signal or exit status, and what was computed so far is kept (simulate: in `--out`'s
-    /// `.partial` file; ilc: the completed trials in summary.csv and the memory). For
-    /// `cosim ilc` this is the plant instance the trials run through; the model instances
-    /// of norm-optimal ILC's sensitivity (FMU state save and restore) stay in this process.
+    /// signal or exit status, and what was computed so far is kept (simulate and run: in
+    /// `--out`'s `.partial` file; ilc: the completed trials in summary.csv and the memory;
+    /// sweep: the other sets, the failing set's reason in sweep.csv). For `cosim run` each
+    /// component has a process of its own, and an error also names the component; for
+    /// `cosim sweep` each set's plant; for `cosim ilc` the plant instance the trials run
+    /// through. The model instances of norm-optimal ILC's sensitivity (FMU state save and
+    /// restore) stay in this process.
     #[arg(long)]
     pub(super) isolate: bool,
     /// With --isolate: an FMI call (the set-up of the instance counting as one) that takes
