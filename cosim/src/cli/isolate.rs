@@ -60,10 +60,12 @@ impl IsolateArgs {
 pub enum WorkerCommand {
     /// The instance of `cosim simulate ARGS`.
     Simulate(SimulateArgs),
-    /// The plant instance of `cosim ilc ARGS` (also a set's plant of `cosim sweep`).
+    /// The plant instance of `cosim ilc ARGS`.
     Ilc(Box<IlcArgs>),
     /// One component of `cosim run ARGS --component INDEX`.
     Run(Box<super::isolate_run::RunWorkerArgs>),
+    /// One set's plant of `cosim sweep --isolate`.
+    SweepPlant(super::isolate_run::SweepPlantArgs),
 }
 
 /// `cosim __fmu-worker COMMAND ARGS`: sets the instance up as COMMAND does in process, greets
@@ -82,6 +84,10 @@ pub fn worker(command: &WorkerCommand) -> anyhow::Result<()> {
         },
         WorkerCommand::Run(args) => match super::isolate_run::component_worker(args) {
             Ok((mut slave, name)) => channel.serve(&mut slave, name),
+            Err(e) => channel.refuse(&super::report(&e)),
+        },
+        WorkerCommand::SweepPlant(args) => match super::isolate_run::sweep_plant_worker(args) {
+            Ok(mut slave) => channel.serve(&mut slave, ()),
             Err(e) => channel.refuse(&super::report(&e)),
         },
     };

@@ -7,16 +7,18 @@
 //!   from the same arguments (the model descriptions of the other components read without
 //!   loading their libraries) and serves a [`ComponentSlave`] of that component alone; the
 //!   master reads the model descriptions the same way and loads no FMU library at all.
-//! - `cosim sweep --isolate`: each set's plant lives in a worker, the plant worker of
-//!   `cosim ilc` (`cosim __fmu-worker ilc --fmu F --friction M --step H --param ...` with
-//!   the set's plant parameters), which sets the instance up as
-//!   [`cosim::master::arm_slave`] does here.
+//! - `cosim sweep --isolate`: each set's plant lives in a worker,
+//!   `cosim __fmu-worker sweep-plant --fmu F --name set<index> --friction M --step H
+//!   --restart R --param ...` (the set's plant parameters), which sets the instance up as
+//!   [`set_plant`] does in process.
 
 use super::isolate::{worker_args, IsolateArgs, WORKER_COMMAND};
 use super::run::RunArgs;
 use anyhow::Context;
 use clap::Args;
-use cosim::master::{ArmIlcConfig, EndingSlave};
+use controller::IlcSettings;
+use cosim::master::{ArmIlcConfig, EndingSlave, FmuSlave, Friction, Restart};
+use cosim::sweep::set_plant;
 use cosim::system::{ComponentSlave, RunOptions, SystemSetup, SystemSlave};
 use fmi_import::{inspect, Fmu, OpenOptions};
 use model_description::ModelDescription;
@@ -127,21 +129,61 @@ pub(super) fn component_worker(args: &RunWorkerArgs) -> anyhow::Result<(Componen
     Ok((slave, component.name.clone()))
 }
 
-/// The [`cosim::sweep::PlantHost`] of `cosim sweep --isolate`: each set's plant in a worker started with
-/// `isolation`, set up from `fmu` as [`cosim::master::arm_slave`] sets it up in process (the paper's
-/// trajectory, the set's friction model, step, restart and plant parameters).
+/// `cosim __fmu-worker sweep-plant ...`: the plant of one set of `cosim sweep --isolate`.
+#[derive(Debug, Args)]
+pub struct SweepPlantArgs {
+    /// The plant FMU.
+    #[arg(long, value_name = "FMU")]
+    fmu: PathBuf,
+    /// The instance name (`set<index>`).
+    #[arg(long, value_name = "NAME")]
+    name: String,
+    /// The friction model.
+    #[arg(long, value_name = "MODEL", value_parser = |s: &str| s.parse::<Friction>())]
+    friction: Friction,
+    /// The communication step.
+    #[arg(long, value_name = "H")]
+    step: f64,
+    /// How each trial returns to the initial state.
+    #[arg(long, value_name = "METHOD", value_parser = |s: &str| s.parse::<Restart>())]
+    restart: Restart,
+    /// The set's plant parameters (repeatable).
+    #[arg(long = "param", value_name = "NAME=VALUE")]
+    params: Vec<String>,
+}
+
+/// The worker's slave of `cosim sweep --isolate`: the set's plant as [`set_plant`] sets it up
+/// in process.
+pub(super) fn sweep_plant_worker(args: &SweepPlantArgs) -> anyhow::Result<FmuSlave> {
+    let fmu =
+        Fmu::open(&args.fmu).with_context(|| format!("cannot open FMU {}", args.fmu.display()))?;
+    let config = ArmIlcConfig {
+        friction: args.friction.clone(),
+        parameters: args.params.clone(),
+        // The plant takes none of the controller's settings.
+        settings: IlcSettings::paper(),
+        step: args.step,
+        restart: args.restart,
+    };
+    Ok(set_plant(&fmu, &args.name, &config)?)
+}
+
+/// The [`cosim::sweep::PlantHost`] of `cosim sweep --isolate`: each set's plant in a worker
+/// started with `isolation` (`cosim __fmu-worker sweep-plant`, given the set's instance name,
+/// friction model, step, restart and plant parameters).
 pub(super) fn sweep_plants(
     isolation: &IsolateArgs,
     fmu: PathBuf,
 ) -> anyhow::Result<impl Fn(&str, &ArmIlcConfig) -> anyhow::Result<Box<dyn EndingSlave>> + Sync> {
     let isolation = isolation.isolation()?;
-    Ok(move |_name: &str, config: &ArmIlcConfig| {
-        let mut args: Vec<OsString> = [WORKER_COMMAND, "ilc", "--fmu"]
+    Ok(move |name: &str, config: &ArmIlcConfig| {
+        let mut args: Vec<OsString> = [WORKER_COMMAND, "sweep-plant", "--fmu"]
             .into_iter()
             .map(OsString::from)
             .collect();
         args.push(fmu.clone().into());
         for (option, value) in [
+            ("--name", name.to_owned()),
             ("--friction", config.friction.name()),
             ("--step", format!("{:?}", config.step)),
             ("--restart", config.restart.name().to_owned()),
@@ -149,10 +191,9 @@ pub(super) fn sweep_plants(
             args.extend([option.into(), value.into()]);
         }
         for parameter in &config.parameters {
-            args.extend(["--param".into(), parameter.into()]);
+            args.extend([OsString::from("--param"), parameter.into()]);
         }
-        let (slave, _records): (IsolatedSlave, Vec<(String, String)>) =
-            IsolatedSlave::spawn(&isolation, &args, &fmu)?;
+        let (slave, ()): (IsolatedSlave, ()) = IsolatedSlave::spawn(&isolation, &args, &fmu)?;
         Ok(Box::new(slave) as Box<dyn EndingSlave>)
     })
 }

@@ -26,5 +26,7 @@
 mod run;
 mod target;
 
-pub use run::{in_process, run_sweep, run_sweep_on, worker_count, PlantHost, SweepPlan, SweepRun};
+pub use run::{
+    in_process, run_sweep, run_sweep_on, set_plant, worker_count, PlantHost, SweepPlan, SweepRun,
+};
 pub use target::{Gain, Target};

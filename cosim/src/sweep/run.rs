@@ -3,7 +3,8 @@
 use super::target::Target;
 use crate::master::{
     arm_controller, arm_sensitivity_model, arm_slave, law_params, run_records, set_law_param,
-    ArmIlcConfig, EndingSlave, FiniteDifference, Friction, IlcExperiment, LawSpec, Laws, Restart,
+    ArmIlcConfig, EndingSlave, FiniteDifference, FmuSlave, Friction, IlcExperiment, LawSpec, Laws,
+    MasterError, Restart,
 };
 use anyhow::Context;
 use controller::{grid_steps, IlcSettings, PaperTrajectory, Trajectory};
@@ -38,20 +39,23 @@ pub struct SweepRun {
 }
 
 /// Where the plant instance of a set lives: called with the set's instance name
-/// (`set<index>`) and its experiment, it returns the initialized plant (TwoLinkArm contract,
-/// the paper's trajectory, [`arm_slave`]'s set-up), in this process ([`in_process`]) or, for
-/// `cosim sweep --isolate`, in a worker process.
+/// (`set<index>`) and its experiment, it returns the initialized plant ([`set_plant`]), in
+/// this process ([`in_process`]) or, for `cosim sweep --isolate`, in a worker process.
 pub type PlantHost<'a> =
     dyn Fn(&str, &ArmIlcConfig) -> anyhow::Result<Box<dyn EndingSlave>> + Sync + 'a;
 
-/// The [`PlantHost`] of plants instantiated from `fmu` in this process.
+/// The plant of a set: `fmu` instantiated as `name` and set up for `config` on the sweep's
+/// trajectory (the paper's), as [`arm_slave`] sets up a plant; also what the worker of
+/// `cosim sweep --isolate` builds.
+pub fn set_plant(fmu: &Fmu, name: &str, config: &ArmIlcConfig) -> Result<FmuSlave, MasterError> {
+    arm_slave(fmu, name, &PaperTrajectory::new(), config)
+}
+
+/// The [`PlantHost`] of plants instantiated from `fmu` in this process ([`set_plant`]).
 pub fn in_process(
     fmu: &Fmu,
 ) -> impl Fn(&str, &ArmIlcConfig) -> anyhow::Result<Box<dyn EndingSlave>> + Sync + '_ {
-    move |name, config| {
-        let slave = arm_slave(fmu, name, &PaperTrajectory::new(), config)?;
-        Ok(Box::new(slave) as Box<dyn EndingSlave>)
-    }
+    move |name, config| Ok(Box::new(set_plant(fmu, name, config)?) as Box<dyn EndingSlave>)
 }
 
 /// A checked sweep: the spec with every parameter resolved against the FMU and the

@@ -1,7 +1,7 @@
-//! `cosim sweep --isolate`: each parameter set's plant runs in a child process (the plant
-//! worker of `cosim ilc`). The sweep's files equal the in-process sweep's byte for byte; a
-//! set whose FMU crashes fails that set alone, with the function and the signal in
-//! sweep.csv, while the others complete as in process.
+//! `cosim sweep --isolate`: each parameter set's plant runs in a child process
+//! (`cosim __fmu-worker sweep-plant`). The sweep's files equal the in-process sweep's byte
+//! for byte, a set the plant refuses included; a set whose FMU crashes fails that set alone,
+//! with the function and the signal in sweep.csv, while the others complete as in process.
 
 use crate::isolate_ilc::processes_mentioning;
 
@@ -51,7 +51,8 @@ fn an_isolated_sweep_equals_the_in_process_sweep() {
         return;
     };
     let dir = tempfile::tempdir().unwrap();
-    let args = ["--param", "m1=5,6", "--trials", "3", "--jobs", "2"];
+    // m1 = -1 is refused by the plant at initialization: a failed set, recorded alike.
+    let args = ["--param", "m1=-1,5,6", "--trials", "3", "--jobs", "2"];
     let in_process = files(dir.path(), "in", &sweep(&fmu, dir.path(), "in", &args));
     let isolated: Vec<&str> = args
         .iter()
@@ -65,7 +66,13 @@ fn an_isolated_sweep_equals_the_in_process_sweep() {
     );
     assert_eq!(iso.0, in_process.0, "sweep.csv differs");
     assert_eq!(iso.1, in_process.1, "sweep.json differs");
-    for row in 0..2 {
+    let refused = cell(&iso.0, 0, "failure");
+    assert!(
+        refused.contains("instance 'set0'") && refused.contains("m1 = -1: must be positive"),
+        "{}",
+        iso.0
+    );
+    for row in 1..3 {
         assert_eq!(cell(&iso.0, row, "failure"), "", "{}", iso.0);
         // The learning works through the workers: error_l1 falls over the 3 trials.
         let first: f64 = cell(&iso.0, row, "error_l1_trial1").parse().unwrap();
