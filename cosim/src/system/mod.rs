@@ -84,6 +84,16 @@
 //! effect of the connections' inputs at t_k through direct feedthrough; external inputs are
 //! set later, see above).
 //!
+//! # Components
+//!
+//! [`SystemSlave`] drives each component through a slave of its own with the component's
+//! [`ComponentPorts`]: a [`ComponentSlave`] (its instance in this process) or, for
+//! `cosim run --isolate`, a `slave_host::isolate::IsolatedSlave` whose worker process
+//! serves the same `ComponentSlave` ([`SystemSlave::with_components`]; [`SystemSetup`] plans
+//! a system from model descriptions alone), with the same results bit for bit. Values pass
+//! between components as numbers (Integers and Booleans as exact `f64`s): a String
+//! connection between components is refused.
+//!
 //! # Component steps
 //!
 //! A component may step with h_c = h/N for a whole N (from the `org.ilcosim` annotation
