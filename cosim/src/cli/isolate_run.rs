@@ -85,7 +85,7 @@ pub(super) fn spawn_system(
         let (slave, name): (IsolatedSlave, String) =
             IsolatedSlave::spawn(&isolation, &args, &component.path).with_context(|| {
                 format!(
-                    "cannot set up component '{}' ({})",
+                    "component '{}' ({})",
                     component.name,
                     component.path.display()
                 )
@@ -115,17 +115,10 @@ pub(super) fn component_worker(args: &RunWorkerArgs) -> anyhow::Result<(Componen
             components.len()
         )
     })?;
-    let failed = || {
-        format!(
-            "component '{}' ({})",
-            component.name,
-            component.path.display()
-        )
-    };
-    let fmu = Fmu::open(&component.path).with_context(failed)?;
+    // The master names the component and its FMU around what fails here.
+    let fmu = Fmu::open(&component.path)?;
     let setup = plan(&ssp, &descriptions(&ssp, Some(&fmu))?, &options)?;
-    let slave = ComponentSlave::new(&setup.plan, c, &fmu, setup.spec.start, setup.spec.stop)
-        .with_context(failed)?;
+    let slave = ComponentSlave::new(&setup.plan, c, &fmu, setup.spec.start, setup.spec.stop)?;
     Ok((slave, component.name.clone()))
 }
 

@@ -104,6 +104,37 @@ fn an_isolated_run_equals_the_in_process_run_byte_for_byte() {
         q1[0],
         q1[q1.len() - 1]
     );
+    // A component its FMU refuses at initialization (B's m2 = 1e308 overflows the inertia)
+    // fails with the same message isolated, reported from its worker.
+    let ssv = String::from_utf8(example("arm_b.ssv"))
+        .unwrap()
+        .replace(r#"value="3.0" unit="kg""#, r#"value="1e308" unit="kg""#);
+    let bad = SystemDir::new(
+        &String::from_utf8(example("SystemStructure.ssd")).unwrap(),
+        &[
+            ("arm_b.ssv", ssv.as_bytes()),
+            ("resources/TwoLinkArm.fmu", &arm),
+        ],
+    );
+    let dir = bad.dir.path();
+    let error = |extra: &[&str]| {
+        let (output, _) = run(&bad.ssd(), dir, "out.csv", extra);
+        let stderr = String::from_utf8_lossy(&output.stderr).into_owned();
+        assert_eq!(output.status.code(), Some(1), "{stderr}");
+        let line = stderr
+            .lines()
+            .find(|l| l.starts_with("error: "))
+            .unwrap_or("");
+        line.to_owned()
+    };
+    let in_process = error(&[]);
+    assert!(
+        in_process.contains("component 'B' (")
+            && in_process.contains("fmi2ExitInitializationMode failed")
+            && in_process.contains("largest inertia term"),
+        "{in_process}"
+    );
+    assert_eq!(error(&["--isolate"]), in_process);
 }
 
 /// A → B: the sound Stub A (u bound to 2, so A.x = 2 t) drives B's input with A.x; B is the
