@@ -309,3 +309,40 @@ fn ctrl_c_to_the_process_group_ends_an_isolated_run_keeping_the_rows() {
     }
     assert!(workers.is_empty(), "workers left: {workers:?}");
 }
+
+#[test]
+fn the_ilc_system_example_runs_isolated_as_in_process() {
+    use test_support::artifacts::{controller_fmu_or_skip, fmu_or_skip};
+    let (Some(arm), Some(controller)) = (
+        fmu_or_skip(module_path!()),
+        controller_fmu_or_skip(module_path!()),
+    ) else {
+        return;
+    };
+    // Two different FMUs in a closed loop: the controller's torques feed straight through
+    // from the plant's q, q̇ under Gauss-Seidel, a step late under Jacobi.
+    let examples = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples");
+    let system = SystemDir::new(
+        &std::fs::read_to_string(examples.join("ilc_system.ssd")).unwrap(),
+        &[
+            ("resources/TwoLinkArm.fmu", &std::fs::read(arm).unwrap()),
+            (
+                "resources/IlcController.fmu",
+                &std::fs::read(controller).unwrap(),
+            ),
+        ],
+    );
+    let dir = system.dir.path();
+    for algorithm in ["gauss-seidel", "jacobi"] {
+        let args = ["--stop", "0.2", "--algorithm", algorithm];
+        let in_process = result(dir, "in.csv", run(&system.ssd(), dir, "in.csv", &args));
+        let isolated: Vec<&str> = args.iter().copied().chain(["--isolate"]).collect();
+        let iso = result(
+            dir,
+            "iso.csv",
+            run(&system.ssd(), dir, "iso.csv", &isolated),
+        );
+        assert_eq!(iso, in_process, "{algorithm}: the isolated result differs");
+        assert!(String::from_utf8(iso).unwrap().lines().count() > 2);
+    }
+}
