@@ -134,3 +134,45 @@ fn a_set_whose_fmu_crashes_fails_alone() {
     let workers = processes_mentioning(&dir.path().display().to_string());
     assert!(workers.is_empty(), "workers left: {workers:?}");
 }
+
+#[test]
+fn a_set_whose_fmu_hangs_is_ended_by_the_call_timeout() {
+    let dir = tempfile::tempdir().unwrap();
+    let library = compile_stub(&["-DSTUB_HANG_IN_DOSTEP=0.105", "-DSTUB_ONLY_IF_DQ2_0=0.5"]);
+    let fmu = stub_fmu_with(dir.path(), "Arm.fmu", &stub_arm_description(), &library);
+    let args = [
+        "--friction",
+        "normal",
+        "--step",
+        "0.01",
+        "--trials",
+        "2",
+        "--param",
+        "dq2_0=0,0.5,1",
+        "--jobs",
+        "2",
+        "--isolate",
+        "--call-timeout",
+        "1",
+    ];
+    let started = std::time::Instant::now();
+    let (csv, _) = files(dir.path(), "out", &sweep(&fmu, dir.path(), "out", &args));
+    let elapsed = started.elapsed();
+    assert!(
+        cell(&csv, 1, "failure")
+            .contains("Arm.fmu: fmi2DoStep (t = 0.1) exceeded --call-timeout 1 s"),
+        "{csv}"
+    );
+    for row in [0, 2] {
+        assert_eq!(cell(&csv, row, "failure"), "", "{csv}");
+    }
+    // The hung set took its timeout, the others milliseconds.
+    assert!(
+        elapsed >= Duration::from_secs(1) && elapsed < Duration::from_secs(20),
+        "{elapsed:?}"
+    );
+    let left: Vec<_> = std::fs::read_dir(dir.path().join("tmp")).unwrap().collect();
+    assert!(left.is_empty(), "left in TMPDIR: {left:?}");
+    let workers = processes_mentioning(&dir.path().display().to_string());
+    assert!(workers.is_empty(), "workers left: {workers:?}");
+}
