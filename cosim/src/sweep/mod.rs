@@ -22,6 +22,9 @@
 //! `jobs` threads, but never more than the sets to run ([`worker_count`]): `--jobs 64` on a
 //! 2-set sweep starts 2. Sets are independent computations, so the results do not depend on
 //! `jobs` or on the order in which workers pick sets; rows are ordered by set index.
+//! [`run_sweep_on`] takes the plants from a [`PlantHost`] instead: `cosim sweep --isolate`
+//! puts each set's plant ([`set_plant`]) in a worker process, so that a crash or a hang of
+//! the FMU fails that set alone; the results are the same bit for bit.
 
 mod run;
 mod target;
