@@ -23,7 +23,8 @@
  * three DoStep switches act only from the N-th run on (a run starts with each fmi2DoStep from
  * the start time of fmi2SetupExperiment, e.g. each trial of an ILC experiment; default 1), and
  * -DSTUB_FROM_INSTANCE=N only in the N-th instance the library creates and later ones (a count
- * of the process, e.g. the model instance of norm-optimal ILC's second linearisation; default 1).
+ * of the process, e.g. the model instance of norm-optimal ILC's second linearisation; default
+ * 1), and -DSTUB_ONLY_IF_DQ2_0=V only in an instance whose arm parameter dq2_0 is V (one set of a sweep).
  *
  * A two-joint "arm" (Real value references 10-19, the TwoLinkArm contract that `cosim ilc`
  * drives): inputs tau1, tau2 (10, 11), outputs q1, q2 (12, 13) and dq1, dq2 (14, 15),
@@ -454,6 +455,9 @@ EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolea
 #define STUB_FROM_INSTANCE 1
 #endif
     int misbehave = s->runs >= STUB_FROM_RUN && s->ordinal >= STUB_FROM_INSTANCE;
+#ifdef STUB_ONLY_IF_DQ2_0
+    misbehave = misbehave && s->data.dq0[1] == STUB_ONLY_IF_DQ2_0;
+#endif
     (void)misbehave;
 #ifdef STUB_EXIT_IN_DOSTEP
     if (misbehave && t + h > STUB_EXIT_IN_DOSTEP) exit(0);

@@ -1,8 +1,10 @@
-//! `--isolate` and `--call-timeout` of `cosim simulate` and `cosim ilc`: the FMU instance
-//! lives in a child process, this program run as `cosim __fmu-worker COMMAND ARGS` (the
-//! command's own arguments, parsed again), served by [`slave_host::isolate::WorkerChannel`] and
-//! driven by [`slave_host::isolate::IsolatedSlave`]. What each command's worker builds and tells
-//! the master is here; the protocol and the process handling are in [`slave_host::isolate`].
+//! `--isolate` and `--call-timeout` of `cosim simulate`, `cosim ilc`, `cosim run` and
+//! `cosim sweep`: the FMU instance lives in a child process, this program run as
+//! `cosim __fmu-worker COMMAND ARGS` (the command's own arguments, parsed again), served by
+//! [`slave_host::isolate::WorkerChannel`] and driven by [`slave_host::isolate::IsolatedSlave`].
+//! What the workers of simulate and ilc build and tell the master is here, those of run and
+//! sweep in `isolate_run`; the protocol and the process handling are in
+//! [`slave_host::isolate`].
 
 use super::ilc::IlcArgs;
 use super::simulate::{prepare, Prepared, SimulateArgs};
@@ -24,13 +26,15 @@ pub const WORKER_COMMAND: &str = "__fmu-worker";
 /// `--isolate` and `--call-timeout`.
 #[derive(Debug, Clone, Args)]
 pub struct IsolateArgs {
-    /// Run the FMU instance in a child process (this program, talking over pipes): a crash,
+    /// Run each FMU instance in a child process (this program, talking over pipes): a crash,
     /// abort or exit of the FMU becomes an error naming the FMU, the function and the
-    /// signal or exit status, and what was computed so far is kept (simulate: in `--out`'s
-    /// `.partial` file; ilc: the completed trials in summary.csv and the memory). For
-    /// `cosim ilc` this is the plant instance the trials run through, and for a law that
-    /// learns from a model (norm-optimal) the model instances of its sensitivity too, in a
-    /// child process of their own.
+    /// signal or exit status, and what was computed so far is kept (simulate and run: in
+    /// `--out`'s `.partial` file; ilc: the completed trials in summary.csv and the memory;
+    /// sweep: the other sets, the failing set's reason in sweep.csv). For `cosim run` each
+    /// component has a process of its own, and an error also names the component; for
+    /// `cosim sweep` each set's plant; for `cosim ilc` the plant instance the trials run
+    /// through, and for a law that learns from a model (norm-optimal) the model instances of
+    /// its sensitivity too, in a child process of their own.
     #[arg(long)]
     pub(super) isolate: bool,
     /// With --isolate: an FMI call (the set-up of the instance counting as one), or one
@@ -58,6 +62,10 @@ pub enum WorkerCommand {
     Simulate(SimulateArgs),
     /// The plant instance of `cosim ilc ARGS`.
     Ilc(Box<IlcArgs>),
+    /// One component of `cosim run ARGS --component INDEX`.
+    Run(Box<super::isolate_run::RunWorkerArgs>),
+    /// One set's plant of `cosim sweep --isolate`.
+    SweepPlant(super::isolate_run::SweepPlantArgs),
 }
 
 /// `cosim __fmu-worker COMMAND ARGS`: sets the instance up as COMMAND does in process, greets
@@ -74,13 +82,21 @@ pub fn worker(command: &WorkerCommand) -> anyhow::Result<()> {
             Ok((mut slave, records)) => channel.serve(&mut slave, records),
             Err(e) => channel.refuse(&super::report(&e)),
         },
+        WorkerCommand::Run(args) => match super::isolate_run::component_worker(args) {
+            Ok((mut slave, name)) => channel.serve(&mut slave, name),
+            Err(e) => channel.refuse(&super::report(&e)),
+        },
+        WorkerCommand::SweepPlant(args) => match super::isolate_run::sweep_plant_worker(args) {
+            Ok(mut slave) => channel.serve(&mut slave, ()),
+            Err(e) => channel.refuse(&super::report(&e)),
+        },
     };
     Ok(served?)
 }
 
 /// The arguments of the worker of this process's command: `__fmu-worker` and this
 /// process's own arguments (the command first).
-fn worker_args() -> Vec<OsString> {
+pub(super) fn worker_args() -> Vec<OsString> {
     std::iter::once(OsString::from(WORKER_COMMAND))
         .chain(std::env::args_os().skip(1))
         .collect()

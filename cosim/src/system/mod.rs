@@ -84,6 +84,16 @@
 //! effect of the connections' inputs at t_k through direct feedthrough; external inputs are
 //! set later, see above).
 //!
+//! # Components
+//!
+//! [`SystemSlave`] drives each component through a slave of its own with the component's
+//! [`ComponentPorts`]: a [`ComponentSlave`] (its instance in this process) or, for
+//! `cosim run --isolate`, a `slave_host::isolate::IsolatedSlave` whose worker process
+//! serves the same `ComponentSlave` ([`SystemSlave::with_components`]; [`SystemSetup`] plans
+//! a system from model descriptions alone), with the same results bit for bit. Values pass
+//! between components as numbers (Integers and Booleans as exact `f64`s): a String
+//! connection between components is refused.
+//!
 //! # Component steps
 //!
 //! A component may step with h_c = h/N for a whole N (from the `org.ilcosim` annotation
@@ -91,12 +101,14 @@
 //! `--component-step NAME=H` on the command line): it makes N `fmi2DoStep` calls per
 //! communication step, its inputs held; its outputs are exchanged at the t_k only.
 
+mod component;
 mod error;
 mod graph;
 mod master;
 mod plan;
 mod run;
 
+pub use component::{ComponentPorts, ComponentSlave, UNSET};
 pub use error::SystemError;
 pub use master::SystemSlave;
 pub use model_description::units::Conversion;
@@ -104,4 +116,4 @@ pub use plan::{
     Algorithm, ComponentPlan, ExternalInput, InputTarget, Link, Node, OutputPlan, PlanOptions,
     SystemPlan,
 };
-pub use run::{run, RunOptions, SystemRun};
+pub use run::{open_fmus, run, RunOptions, SystemRun, SystemSetup};

@@ -60,7 +60,7 @@ fn summary_trials(dir: &Path) -> Vec<u64> {
 }
 
 /// The worker processes (of a plant or of a model) whose command line mentions `needle`.
-fn processes_mentioning(needle: &str) -> Vec<String> {
+pub(crate) fn processes_mentioning(needle: &str) -> Vec<String> {
     let mut found = Vec::new();
     for entry in std::fs::read_dir("/proc").unwrap().flatten() {
         if let Ok(cmdline) = std::fs::read(entry.path().join("cmdline")) {

@@ -1,0 +1,192 @@
+//! `--isolate` of `cosim run` and `cosim sweep`: what their workers build and how the master
+//! starts them (the protocol and the processes are [`slave_host::isolate`]'s, the options
+//! [`super::isolate::IsolateArgs`]).
+//!
+//! - `cosim run SYSTEM --isolate`: each component's instance lives in a worker of its own,
+//!   `cosim __fmu-worker run ARGS --component INDEX`, which reads and plans the system again
+//!   from the same arguments (the model descriptions of the other components read without
+//!   loading their libraries) and serves a [`ComponentSlave`] of that component alone; the
+//!   master reads the model descriptions the same way and loads no FMU library at all.
+//! - `cosim sweep --isolate`: each set's plant lives in a worker,
+//!   `cosim __fmu-worker sweep-plant --fmu F --name set<index> --friction M --step H
+//!   --restart R --param ...` (the set's plant parameters), which sets the instance up as
+//!   [`set_plant`] does in process.
+
+use super::isolate::{worker_args, IsolateArgs, WORKER_COMMAND};
+use super::run::RunArgs;
+use anyhow::Context;
+use clap::Args;
+use controller::IlcSettings;
+use cosim::master::{ArmIlcConfig, EndingSlave, FmuSlave, Friction, Restart};
+use cosim::sweep::set_plant;
+use cosim::system::{ComponentSlave, RunOptions, SystemSetup, SystemSlave};
+use fmi_import::{inspect, Fmu, OpenOptions};
+use model_description::ModelDescription;
+use slave_host::isolate::IsolatedSlave;
+use ssp::Ssp;
+use std::collections::HashMap;
+use std::ffi::OsString;
+use std::path::{Path, PathBuf};
+
+/// `cosim __fmu-worker run ARGS --component INDEX`.
+#[derive(Debug, Args)]
+pub struct RunWorkerArgs {
+    #[command(flatten)]
+    run: RunArgs,
+    /// The component this worker hosts (0-based, in the order of the system's elements).
+    #[arg(long = "component", value_name = "INDEX")]
+    component: usize,
+}
+
+/// The model description of every component of `ssp`, each FMU read once, without loading
+/// any library; `own` is the FMU of one component, opened already, whose description is
+/// taken from it.
+fn descriptions(ssp: &Ssp, own: Option<&Fmu>) -> anyhow::Result<Vec<ModelDescription>> {
+    let mut read: HashMap<&Path, ModelDescription> = HashMap::new();
+    if let Some(fmu) = own {
+        read.insert(fmu.path(), fmu.model_description().clone());
+    }
+    let mut all = Vec::new();
+    for component in &ssp.structure.system.components {
+        let path = component.path.as_path();
+        if !read.contains_key(path) {
+            let inspection = inspect(path, &OpenOptions::default())
+                .with_context(|| format!("component '{}' ({})", component.name, path.display()))?;
+            read.insert(path, inspection.description);
+        }
+        all.push(read[path].clone());
+    }
+    Ok(all)
+}
+
+/// Plans the system of `ssp` with the model descriptions `descriptions`.
+fn plan(
+    ssp: &Ssp,
+    descriptions: &[ModelDescription],
+    options: &RunOptions,
+) -> anyhow::Result<SystemSetup> {
+    let descriptions: Vec<&ModelDescription> = descriptions.iter().collect();
+    Ok(SystemSetup::new(ssp, &descriptions, options)?)
+}
+
+/// Starts a worker per component of `ssp` (this process's `cosim run` arguments and
+/// `--component INDEX`) and returns the plan and the system on them.
+pub(super) fn spawn_system(
+    isolation: &IsolateArgs,
+    ssp: &Ssp,
+    options: &RunOptions,
+) -> anyhow::Result<(SystemSetup, SystemSlave)> {
+    let setup = plan(ssp, &descriptions(ssp, None)?, options)?;
+    let isolation = isolation.isolation()?;
+    let mut components: Vec<Box<dyn EndingSlave>> = Vec::new();
+    for (c, component) in setup.plan.components.iter().enumerate() {
+        let mut args = worker_args();
+        args.extend(["--component".into(), c.to_string().into()]);
+        let (slave, name): (IsolatedSlave, String) =
+            IsolatedSlave::spawn(&isolation, &args, &component.path).with_context(|| {
+                format!(
+                    "component '{}' ({})",
+                    component.name,
+                    component.path.display()
+                )
+            })?;
+        anyhow::ensure!(
+            name == component.name,
+            "the worker of component {c} hosts '{name}', not '{}'",
+            component.name
+        );
+        components.push(Box::new(slave));
+    }
+    let slave = SystemSlave::with_components(setup.plan.clone(), components, setup.spec.start)?;
+    Ok((setup, slave))
+}
+
+/// The worker's slave of `cosim run ... --component INDEX`: the system planned as the
+/// master planned it, and that component instantiated, its parameters applied and
+/// initialized as in process; with the component's name for the greeting.
+pub(super) fn component_worker(args: &RunWorkerArgs) -> anyhow::Result<(ComponentSlave, String)> {
+    let options = args.run.options()?;
+    let ssp = ssp::read(&args.run.system)?;
+    let components = &ssp.structure.system.components;
+    let c = args.component;
+    let component = components.get(c).ok_or_else(|| {
+        anyhow::anyhow!(
+            "--component {c}: the system has {} components",
+            components.len()
+        )
+    })?;
+    // The master names the component and its FMU around what fails here.
+    let fmu = Fmu::open(&component.path)?;
+    let setup = plan(&ssp, &descriptions(&ssp, Some(&fmu))?, &options)?;
+    let slave = ComponentSlave::new(&setup.plan, c, &fmu, setup.spec.start, setup.spec.stop)?;
+    Ok((slave, component.name.clone()))
+}
+
+/// `cosim __fmu-worker sweep-plant ...`: the plant of one set of `cosim sweep --isolate`.
+#[derive(Debug, Args)]
+pub struct SweepPlantArgs {
+    /// The plant FMU.
+    #[arg(long, value_name = "FMU")]
+    fmu: PathBuf,
+    /// The instance name (`set<index>`).
+    #[arg(long, value_name = "NAME")]
+    name: String,
+    /// The friction model.
+    #[arg(long, value_name = "MODEL", value_parser = |s: &str| s.parse::<Friction>())]
+    friction: Friction,
+    /// The communication step.
+    #[arg(long, value_name = "H")]
+    step: f64,
+    /// How each trial returns to the initial state.
+    #[arg(long, value_name = "METHOD", value_parser = |s: &str| s.parse::<Restart>())]
+    restart: Restart,
+    /// The set's plant parameters (repeatable).
+    #[arg(long = "param", value_name = "NAME=VALUE")]
+    params: Vec<String>,
+}
+
+/// The worker's slave of `cosim sweep --isolate`: the set's plant as [`set_plant`] sets it up
+/// in process.
+pub(super) fn sweep_plant_worker(args: &SweepPlantArgs) -> anyhow::Result<FmuSlave> {
+    let fmu =
+        Fmu::open(&args.fmu).with_context(|| format!("cannot open FMU {}", args.fmu.display()))?;
+    let config = ArmIlcConfig {
+        friction: args.friction.clone(),
+        parameters: args.params.clone(),
+        // The plant takes none of the controller's settings.
+        settings: IlcSettings::paper(),
+        step: args.step,
+        restart: args.restart,
+    };
+    Ok(set_plant(&fmu, &args.name, &config)?)
+}
+
+/// The [`cosim::sweep::PlantHost`] of `cosim sweep --isolate`: each set's plant in a worker
+/// started with `isolation` (`cosim __fmu-worker sweep-plant`, given the set's instance name,
+/// friction model, step, restart and plant parameters).
+pub(super) fn sweep_plants(
+    isolation: &IsolateArgs,
+    fmu: PathBuf,
+) -> anyhow::Result<impl Fn(&str, &ArmIlcConfig) -> anyhow::Result<Box<dyn EndingSlave>> + Sync> {
+    let isolation = isolation.isolation()?;
+    Ok(move |name: &str, config: &ArmIlcConfig| {
+        let mut args: Vec<OsString> = [WORKER_COMMAND, "sweep-plant", "--fmu"]
+            .into_iter()
+            .map(OsString::from)
+            .collect();
+        args.push(fmu.clone().into());
+        for (option, value) in [
+            ("--name", name.to_owned()),
+            ("--friction", config.friction.name()),
+            ("--step", format!("{:?}", config.step)),
+            ("--restart", config.restart.name().to_owned()),
+        ] {
+            args.extend([option.into(), value.into()]);
+        }
+        for parameter in &config.parameters {
+            args.extend([OsString::from("--param"), parameter.into()]);
+        }
+        let (slave, ()): (IsolatedSlave, ()) = IsolatedSlave::spawn(&isolation, &args, &fmu)?;
+        Ok(Box::new(slave) as Box<dyn EndingSlave>)
+    })
+}
