@@ -2,12 +2,12 @@
 //! tests, the Slurm tests and the FMPy tests, in that order, stopping at the first stage that
 //! fails. `cargo xtask test --only STAGE` runs one stage alone.
 //!
-//! The Rust tests run in the `ci` profile ([`test_build::PROFILE`]): the release profile with
-//! the plant and controller FMUs, the FMI layers, the learning laws, linear algebra and the
-//! isolated FMU host optimised fully and everything else at opt-level 1, which compiles in
-//! about half the time of a full release build; the physics-heavy tests run many times
-//! faster than in a debug build. Every stage after `fmt` builds with the same profile and
-//! the same features, so each crate is compiled once:
+//! The Rust tests run in the `ci` profile ([`test_build::PROFILE`]): the release profile at
+//! opt-level 1, with the learning laws and the linear algebra under them at 3, which
+//! compiles in far less time than a full release build; the physics-heavy tests still run
+//! many times faster than in a debug build, and see the numbers a release build computes.
+//! Every stage after `fmt` builds with the same profile and the same features, so each
+//! crate is compiled once:
 //! - `clippy` runs in that profile: the build scripts (fmi-sys's bindgen run among them) and
 //!   proc macros it compiles are the ones the test build reuses;
 //! - `build` is `cargo test --workspace --profile ci --no-run` (without xtask, tested in
