@@ -24,7 +24,7 @@ pub const WORKER_COMMAND: &str = "__fmu-worker";
 /// `--isolate` and `--call-timeout`.
 #[derive(Debug, Clone, Args)]
 pub struct IsolateArgs {
-    /// Run the FMU instance in a child process (this program, talking over pipes): a crash,
+    /// Run the FMU instance in a child process (this program, over shared memory): a crash,
     /// abort or exit of the FMU becomes an error naming the FMU, the function and the
     /// signal or exit status, and what was computed so far is kept (simulate: in `--out`'s
     /// `.partial` file; ilc: the completed trials in summary.csv and the memory). For
@@ -60,10 +60,10 @@ pub enum WorkerCommand {
 }
 
 /// `cosim __fmu-worker COMMAND ARGS`: sets the instance up as COMMAND does in process, greets
-/// the master and serves it until it closes the pipe. A failed set-up is reported to the
+/// the master and serves it until it closes the mailbox. A failed set-up is reported to the
 /// master, which reports it as its own error.
 pub fn worker(command: &WorkerCommand) -> anyhow::Result<()> {
-    let channel = WorkerChannel::take_stdio().context("the FMU worker's pipes")?;
+    let channel = WorkerChannel::take_stdio().context("the FMU worker's shared memory")?;
     let served = match command {
         WorkerCommand::Simulate(args) => match simulate_worker(args) {
             Ok((mut slave, greeting)) => channel.serve(&mut *slave, greeting),

@@ -3,34 +3,37 @@
 //! decides when the worker ends) with `PR_SET_PDEATHSIG` = SIGKILL (a master that dies, even
 //! by SIGKILL, takes it along), its `TMPDIR` a directory of the master's (listed with
 //! [`atomic_write::list_temporary`]), so that whatever the worker leaves there, e.g. the FMU
-//! it unpacked when it was killed, is removed by the master; reads of its answers with a
-//! deadline (`pipe`); and its end, waited for with a deadline and forced by SIGKILL.
+//! it unpacked when it was killed, is removed by the master; the shared memory it talks
+//! through (`mailbox`, `progress`), with waits for its answers that notice its end and a
+//! call's timeout; and its end, waited for with a deadline and forced by SIGKILL.
 
-use super::pipe::{read_some, set_nonblocking, ReadFailure};
-use super::progress::{self, Progress};
+use super::mailbox::{self, Mailbox, WaitFailure};
+use super::progress::Progress;
+use super::shared::{self, Mapping};
 use std::ffi::OsString;
-use std::io::{self, BufWriter, Write};
+use std::io;
 use std::os::unix::process::{CommandExt, ExitStatusExt};
 use std::path::Path;
-use std::process::{Child, ChildStdin, ChildStdout, Command, ExitStatus, Stdio};
+use std::process::{Child, Command, ExitStatus, Stdio};
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-/// The running worker: its pipes, its temporary directory and the process.
+/// How long the master sleeps at most, waiting for an answer, before it looks whether the
+/// worker ended or the call timed out: how late a crash is noticed.
+const MASTER_SLICE: Duration = Duration::from_millis(10);
+
+/// The running worker: the shared memory, its temporary directory and the process.
 pub(super) struct WorkerProcess {
     child: Child,
-    /// `None` once closed, which tells the worker to end.
-    requests: Option<BufWriter<ChildStdin>>,
-    answers: ChildStdout,
-    /// Bytes read from `answers` and not yet taken: `buffer[start..end]`.
-    buffer: Vec<u8>,
-    start: usize,
-    end: usize,
+    mailbox: Mailbox,
+    /// What it is doing.
+    progress: Progress,
+    /// Whether the worker was told to end.
+    closed: bool,
     /// The worker's `TMPDIR`, removed once the worker has ended.
     tmpdir: Option<tempfile::TempDir>,
     /// How it ended, once known.
     status: Option<ExitStatus>,
-    /// What it is doing.
-    progress: Progress,
 }
 
 impl WorkerProcess {
@@ -41,27 +44,36 @@ impl WorkerProcess {
             .tempdir()?;
         atomic_write::list_temporary(tmpdir.path());
         let parent = std::process::id();
-        let progress = Progress::create()?;
-        let progress_fd = progress.raw_fd();
+        let map = match Mapping::create(mailbox::LEN) {
+            Ok(map) => Arc::new(map),
+            Err(e) => {
+                atomic_write::unlist_temporary(tmpdir.path());
+                return Err(e);
+            }
+        };
+        let mailbox = Mailbox::new(map.clone());
+        // The set-up's batch, empty: the worker answers it with its greeting.
+        mailbox.post_requests(mailbox::SET_UP_BATCH, 0, &[]);
+        let map_fd = map.raw_fd();
         let mut command = Command::new(program);
         command
             .args(args)
             .env("TMPDIR", tmpdir.path())
-            .env(progress::ENV, progress::FD.to_string())
-            .stdin(Stdio::piped())
-            .stdout(Stdio::piped())
+            .env(shared::ENV, shared::FD.to_string())
+            .stdin(Stdio::null())
+            .stdout(Stdio::null())
             .stderr(Stdio::inherit())
             .process_group(0);
-        // SAFETY: dup2, prctl and getppid are async-signal-safe and touch no memory of the
-        // parent.
+        // SAFETY: dup2, fcntl, prctl and getppid are async-signal-safe and touch no memory
+        // of the parent.
         unsafe {
             command.pre_exec(move || {
                 // The copy at FD is not closed on exec, unlike the original (dup2 onto
                 // itself would keep the close-on-exec flag: clear it instead).
-                let kept = if progress_fd == progress::FD {
-                    libc::fcntl(progress_fd, libc::F_SETFD, 0)
+                let kept = if map_fd == shared::FD {
+                    libc::fcntl(map_fd, libc::F_SETFD, 0)
                 } else {
-                    libc::dup2(progress_fd, progress::FD)
+                    libc::dup2(map_fd, shared::FD)
                 };
                 if kept < 0 {
                     return Err(io::Error::last_os_error());
@@ -76,43 +88,27 @@ impl WorkerProcess {
                 Ok(())
             });
         }
-        let mut child = match command.spawn() {
+        let child = match command.spawn() {
             Ok(child) => child,
             Err(e) => {
                 atomic_write::unlist_temporary(tmpdir.path());
                 return Err(e);
             }
         };
-        let requests = child.stdin.take().map(BufWriter::new);
-        let answers = child.stdout.take().expect("stdout is piped");
-        set_nonblocking(&answers)?;
         Ok(Self {
             child,
-            requests,
-            answers,
-            buffer: vec![0; 1 << 16],
-            start: 0,
-            end: 0,
+            mailbox,
+            progress: Progress::new(map),
+            closed: false,
             tmpdir: Some(tmpdir),
             status: None,
-            progress,
         })
     }
 
-    /// Queues `bytes` for the worker (sent by [`WorkerProcess::flush`]).
-    pub(super) fn send(&mut self, bytes: &[u8]) -> io::Result<()> {
-        match &mut self.requests {
-            Some(requests) => requests.write_all(bytes),
-            None => Err(io::ErrorKind::BrokenPipe.into()),
-        }
-    }
-
-    /// Sends what is queued.
-    pub(super) fn flush(&mut self) -> io::Result<()> {
-        match &mut self.requests {
-            Some(requests) => requests.flush(),
-            None => Err(io::ErrorKind::BrokenPipe.into()),
-        }
+    /// Sends batch `batch` of requests (`bytes`, at most [`mailbox::AREA`]) whose first call
+    /// is number `first`.
+    pub(super) fn post(&mut self, batch: u32, first: u64, bytes: &[u8]) {
+        self.mailbox.post_requests(batch, first, bytes);
     }
 
     /// What the worker is doing.
@@ -120,52 +116,49 @@ impl WorkerProcess {
         &self.progress
     }
 
-    /// Reads exactly `out.len()` bytes of answers, waiting at most until `timeout` after the
-    /// worker began its latest call (a wait outlasts the timeout while the worker goes on
-    /// beginning calls).
-    pub(super) fn read_exact(
+    /// Waits for the answer to `batch` (at most `limit` bytes) and copies it into `out`,
+    /// until `timeout` after the worker began its latest call (a wait outlasts the timeout
+    /// while the worker goes on beginning calls), or until the worker ends.
+    pub(super) fn wait_answer(
         &mut self,
-        out: &mut [u8],
+        batch: u32,
+        limit: usize,
         timeout: Option<Duration>,
-    ) -> Result<(), ReadFailure> {
-        let mut filled = 0;
-        while filled < out.len() {
-            if self.start == self.end {
-                self.fill(timeout)?;
-            }
-            let n = (self.end - self.start).min(out.len() - filled);
-            out[filled..filled + n].copy_from_slice(&self.buffer[self.start..self.start + n]);
-            self.start += n;
-            filled += n;
-        }
-        Ok(())
-    }
-
-    /// Reads what the worker has written into the empty buffer (see
-    /// [`WorkerProcess::read_exact`] for how long it waits).
-    fn fill(&mut self, timeout: Option<Duration>) -> Result<(), ReadFailure> {
-        loop {
-            let begun = self.progress.begun();
-            let deadline = timeout.map(|t| self.progress.last_began() + t);
-            match read_some(&mut self.answers, &mut self.buffer, deadline) {
-                Ok(n) => {
-                    (self.start, self.end) = (0, n);
-                    return Ok(());
+        out: &mut Vec<u8>,
+    ) -> Result<(), WaitFailure> {
+        let (child, progress) = (&mut self.child, &self.progress);
+        let mut ended = None;
+        let check = || {
+            match child.try_wait() {
+                Ok(None) => {}
+                Ok(Some(status)) => {
+                    ended = Some(status);
+                    return Err(WaitFailure::Ended);
                 }
-                // The worker began another call meanwhile: that one's time starts anew.
-                Err(ReadFailure::TimedOut) if self.progress.begun() != begun => continue,
-                Err(failure) => return Err(failure),
+                Err(_) => return Err(WaitFailure::Ended),
             }
+            let Some(timeout) = timeout else {
+                return Ok(MASTER_SLICE);
+            };
+            let left = (progress.last_began() + timeout).saturating_duration_since(Instant::now());
+            if left.is_zero() {
+                return Err(WaitFailure::TimedOut);
+            }
+            Ok(left.min(MASTER_SLICE))
+        };
+        let answer = self.mailbox.wait_answer(batch, limit, check, out);
+        if let Some(status) = ended {
+            self.status = Some(status);
+            self.remove_tmpdir();
         }
+        answer
     }
 
-    /// Closes the requests pipe (the worker then ends) and waits for the worker until
-    /// `deadline`, killing it when the deadline passes; returns how it ended and whether it
-    /// had to be killed.
+    /// Tells the worker to end and waits for it until `deadline`, killing it when the
+    /// deadline passes; returns how it ended and whether it had to be killed.
     pub(super) fn close(&mut self, deadline: Option<Instant>) -> io::Result<(ExitStatus, bool)> {
-        if let Some(mut requests) = self.requests.take() {
-            // A worker that died cannot take the rest; how it ended is what counts.
-            let _ = requests.flush();
+        if !std::mem::replace(&mut self.closed, true) {
+            self.mailbox.close();
         }
         if let Some(status) = self.status {
             return Ok((status, false));
@@ -191,7 +184,7 @@ impl WorkerProcess {
 
     /// Kills the worker (SIGKILL) and reaps it.
     pub(super) fn kill(&mut self) {
-        drop(self.requests.take());
+        self.closed = true;
         let _ = self.child.kill();
         if let Ok(status) = self.child.wait() {
             self.status = Some(status);

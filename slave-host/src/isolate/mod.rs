@@ -7,11 +7,12 @@
 //! - [`IsolatedSlave`] (`proxy`): the master's side, a `Slave` and
 //!   [`EndingSlave`](crate::EndingSlave) like the in-process one, so every master
 //!   algorithm runs on it unchanged. Calls without an answer are queued and sent with the
-//!   next that has one: a communication step is one write each way.
+//!   next that has one: a communication step is one batch of requests and one answer.
 //! - [`WorkerChannel`] (`worker`): the child's side, which serves any `EndingSlave`.
 //! - `protocol`: the messages; `child`: the worker process (its process group, its death with
-//!   the master, its `TMPDIR`); `pipe`: reads that retry briefly, then wait, until a deadline;
-//!   `progress`: the call the worker is in, shared with the master.
+//!   the master, its `TMPDIR`); `shared`: the `memfd` mapping both processes share, holding
+//!   `progress` (the call the worker is in) and `mailbox` (the batches and answers);
+//!   `futex`: the waits for the other side, spinning, yielding, then sleeping on a futex.
 //!
 //! What a command adds is how its worker builds the slave (the `cosim` CLI starts its own
 //! binary as `cosim __fmu-worker COMMAND ARGS`, `cli/isolate.rs`) and what the greeting tells
@@ -20,8 +21,8 @@
 //! Invariants:
 //! - Results equal the in-process slave's bit for bit: values cross as f64 bit patterns,
 //!   and the worker runs the same slave type.
-//! - No worker outlives its proxy: dropping the proxy closes the pipe and kills a worker that
-//!   has not ended within a second; a master that dies (even by SIGKILL) takes the worker
+//! - No worker outlives its proxy: dropping the proxy closes the mailbox and kills a worker
+//!   that has not ended within a second; a master that dies (even by SIGKILL) takes the worker
 //!   along (`PR_SET_PDEATHSIG` of the thread that started it).
 //! - Nothing the worker unpacks outlives it: its `TMPDIR` is a directory of the master's,
 //!   removed when the worker has ended and listed for the signal handler meanwhile.
@@ -29,10 +30,12 @@
 //!   of the proxy fails naming that first failure.
 
 mod child;
-mod pipe;
+mod futex;
+mod mailbox;
 mod progress;
 mod protocol;
 mod proxy;
+mod shared;
 mod worker;
 
 pub use protocol::Greeting;

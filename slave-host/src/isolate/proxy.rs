@@ -1,16 +1,17 @@
 //! [`IsolatedSlave`]: the master's side of a slave that lives in a worker process.
 //!
 //! Requests whose answer carries nothing (set inputs, step, restart) are queued and sent
-//! with the next one that returns something (get outputs, end), and the worker answers only
-//! those and the calls that fail (with the call's sequence number), so a communication step
-//! costs one write each way; a failure of a queued call is returned by the call that waits.
+//! with the next one that returns something (get outputs, end) as one batch through the
+//! shared mailbox, and the worker answers the batch once (the outputs, or the failure with
+//! the call's sequence number), so a communication step is one batch and one answer; a
+//! failure of a queued call is returned by the call that waits.
 //! Which call a crash or a hang is in, and since when, the master reads from the worker's
 //! shared [`Progress`](super::progress::Progress); a call is allowed
 //! [`Isolation::call_timeout`] from the moment the worker began it.
 
 use super::child::{describe, WorkerProcess};
-use super::pipe::ReadFailure;
-use super::protocol::{self, Greeting};
+use super::mailbox::{self, WaitFailure};
+use super::protocol::{self, Answer, Expected, Greeting};
 use crate::{EndingSlave, Slave, SlaveError};
 use serde::de::DeserializeOwned;
 use std::collections::VecDeque;
@@ -113,9 +114,14 @@ impl Call {
         }
     }
 
-    /// Whether the worker answers the call when it succeeds.
-    fn answered(self) -> bool {
-        matches!(self, Call::SetUp | Call::GetOutputs | Call::End)
+    /// What the worker answers when the call, last in its batch, succeeds.
+    fn expected(self, n_outputs: usize) -> Expected {
+        match self {
+            Call::SetUp => Expected::Message,
+            Call::GetOutputs => Expected::Outputs(n_outputs),
+            Call::End => Expected::Ok,
+            Call::SetInputs | Call::DoStep(_) | Call::Restart => Expected::Nothing,
+        }
     }
 }
 
@@ -126,9 +132,13 @@ pub struct IsolatedSlave {
     timeout: Option<Duration>,
     n_inputs: usize,
     n_outputs: usize,
-    /// The calls sent and not settled, with their sequence numbers (the set-up is 0).
+    /// The calls queued or sent and not settled, with their sequence numbers (the set-up
+    /// is 0).
     pending: VecDeque<(u64, Call)>,
     next: u64,
+    /// The number of the last batch sent ([`mailbox::SET_UP_BATCH`]: the set-up).
+    batch: u32,
+    /// The queued requests, the next batch.
     request: Vec<u8>,
     answer: Vec<u8>,
     /// Why the worker is gone, once it is.
@@ -159,6 +169,7 @@ impl IsolatedSlave {
             n_outputs: 0,
             pending: VecDeque::from([(0, Call::SetUp)]),
             next: 1,
+            batch: mailbox::SET_UP_BATCH,
             request: Vec::new(),
             answer: Vec::new(),
             gone: None,
@@ -166,22 +177,29 @@ impl IsolatedSlave {
         slave.settle(None)?;
         let greeting: Greeting<T> = serde_json::from_slice(&slave.answer)
             .map_err(|e| slave.broken(format!("greeting: {e}")))?;
+        let most = mailbox::MOST_VALUES;
+        if greeting.n_inputs.max(greeting.n_outputs) > most {
+            return Err(slave.broken(format!(
+                "greeting: {} inputs and {} outputs, more than the {most} of each it can have",
+                greeting.n_inputs, greeting.n_outputs
+            )));
+        }
         slave.n_inputs = greeting.n_inputs;
         slave.n_outputs = greeting.n_outputs;
         Ok((slave, greeting.command))
     }
 
-    /// Queues a request of `call` with `args` after its tag.
+    /// Queues a request of `call` with `args` after its tag (sending the queue first, and
+    /// returning its failure, if the request would not fit in the batch).
     fn queue(&mut self, call: Call, tag: u8, args: &[f64]) -> Result<(), IsolateError> {
         self.check_alive()?;
-        self.request.clear();
+        if self.request.len() + 1 + 8 * args.len() > mailbox::AREA {
+            self.settle(None)?;
+        }
         self.request.push(tag);
         protocol::put_f64s(&mut self.request, args);
         self.pending.push_back((self.next, call));
         self.next += 1;
-        if self.process.send(&self.request).is_err() {
-            return Err(self.died());
-        }
         Ok(())
     }
 
@@ -195,83 +213,75 @@ impl IsolatedSlave {
         }
     }
 
-    /// Sends the queue and reads the answers until every pending call is settled: the
-    /// outputs of a [`Call::GetOutputs`] go into `outputs`, a greeting's message into
-    /// `self.answer`; returns the first failure.
-    fn settle(&mut self, mut outputs: Option<&mut [f64]>) -> Result<(), IsolateError> {
-        if self.process.flush().is_err() {
-            return Err(self.died());
+    /// Sends the queue as a batch and waits for its answer, which settles every pending
+    /// call: the outputs of a last [`Call::GetOutputs`] go into `outputs`, a greeting's
+    /// message into `self.answer`; returns the failure.
+    fn settle(&mut self, outputs: Option<&mut [f64]>) -> Result<(), IsolateError> {
+        let Some(&(first, _)) = self.pending.front() else {
+            return Ok(());
+        };
+        let (_, last) = *self.pending.back().expect("a call is pending");
+        // The set-up's answer comes unasked.
+        if !self.request.is_empty() {
+            self.batch = self.batch.wrapping_add(1);
+            self.process.post(self.batch, first, &self.request);
+            self.request.clear();
         }
-        let mut first_failure = None;
-        while self.pending.iter().any(|(_, call)| call.answered()) {
-            let mut tag = [0u8; 1];
-            self.read(&mut tag)?;
-            match tag[0] {
-                protocol::OK => {
-                    // The calls before the first answered one succeeded silently.
-                    while let Some((_, call)) = self.pending.pop_front() {
-                        if !call.answered() {
-                            continue;
-                        }
-                        match call {
-                            Call::GetOutputs => {
-                                let mut bytes = std::mem::take(&mut self.answer);
-                                bytes.resize(8 * self.n_outputs, 0);
-                                let read = self.read(&mut bytes);
-                                if let (Ok(()), Some(y)) = (&read, outputs.take()) {
-                                    protocol::get_f64s(&bytes, y);
-                                }
-                                self.answer = bytes;
-                                read?;
-                            }
-                            Call::SetUp => self.read_message()?,
-                            _ => {}
-                        }
-                        break;
-                    }
+        let limit = (1 + 8 * self.n_outputs).max(13 + protocol::MAX_MESSAGE);
+        let mut answer = std::mem::take(&mut self.answer);
+        let waited = self
+            .process
+            .wait_answer(self.batch, limit, self.timeout, &mut answer);
+        let settled = match waited {
+            Ok(()) => self
+                .read_answer(&answer, last, outputs)
+                .map(|message| message.map(<[u8]>::to_vec)),
+            Err(failure) => Err(self.wait_failed(failure)),
+        };
+        self.answer = answer;
+        self.pending.clear();
+        if let Some(message) = settled? {
+            self.answer = message;
+        }
+        Ok(())
+    }
+
+    /// Checks the `answer` to the pending calls (the last being `last`) and takes it: the
+    /// outputs into `outputs`; returns the greeting's message.
+    fn read_answer<'a>(
+        &mut self,
+        answer: &'a [u8],
+        last: Call,
+        outputs: Option<&mut [f64]>,
+    ) -> Result<Option<&'a [u8]>, IsolateError> {
+        match protocol::parse_answer(answer, last.expected(self.n_outputs)) {
+            Err(what) => Err(self.broken(what)),
+            Ok(Answer::Done) => Ok(None),
+            Ok(Answer::Outputs(bytes)) => {
+                if let Some(y) = outputs {
+                    protocol::get_f64s(bytes, y);
                 }
-                protocol::FAILED => {
-                    let mut seq = [0u8; 8];
-                    self.read(&mut seq)?;
-                    let seq = u64::from_le_bytes(seq);
-                    self.read_message()?;
-                    if !self.pending.iter().any(|&(s, _)| s == seq) {
-                        return Err(self.broken(format!("a failure of call {seq}, not pending")));
-                    }
-                    // The calls before it succeeded silently; it is settled.
-                    while self.pending.pop_front().is_some_and(|(s, _)| s != seq) {}
-                    let message = String::from_utf8_lossy(&self.answer).into_owned();
-                    first_failure.get_or_insert(IsolateError::Failed(message));
+                Ok(None)
+            }
+            Ok(Answer::Message(message)) => Ok(Some(message)),
+            Ok(Answer::Failed { seq, message }) => {
+                if !self.pending.iter().any(|&(s, _)| s == seq) {
+                    return Err(self.broken(format!("a failure of call {seq}, not pending")));
                 }
-                other => return Err(self.broken(format!("unknown answer byte {other}"))),
+                Err(IsolateError::Failed(
+                    String::from_utf8_lossy(message).into_owned(),
+                ))
             }
         }
-        self.pending.clear();
-        first_failure.map_or(Ok(()), Err)
     }
 
-    /// Reads a u32 length and that many bytes into `self.answer`.
-    fn read_message(&mut self) -> Result<(), IsolateError> {
-        let mut len = [0u8; 4];
-        self.read(&mut len)?;
-        let len = u32::from_le_bytes(len) as usize;
-        if len > protocol::MAX_MESSAGE {
-            return Err(self.broken(format!("a message of {len} bytes, more than the limit")));
-        }
-        let mut bytes = std::mem::take(&mut self.answer);
-        bytes.resize(len, 0);
-        let read = self.read(&mut bytes);
-        self.answer = bytes;
-        read
-    }
-
-    /// Reads answer bytes; a worker that ended or timed out is an error naming the call in
-    /// progress.
-    fn read(&mut self, out: &mut [u8]) -> Result<(), IsolateError> {
-        match self.process.read_exact(out, self.timeout) {
-            Ok(()) => Ok(()),
-            Err(ReadFailure::Closed) => Err(self.died()),
-            Err(ReadFailure::TimedOut) => {
+    /// The error of a wait that ended without an answer; a worker that ended or timed out
+    /// is an error naming the call in progress.
+    fn wait_failed(&mut self, failure: WaitFailure) -> IsolateError {
+        match failure {
+            WaitFailure::Ended => self.died(),
+            WaitFailure::Malformed(what) => self.broken(what),
+            WaitFailure::TimedOut => {
                 let call = self.in_progress();
                 self.process.kill();
                 let error = IsolateError::TimedOut {
@@ -281,7 +291,7 @@ impl IsolatedSlave {
                 };
                 self.gone = Some(error.to_string());
                 self.pending.clear();
-                Err(error)
+                error
             }
         }
     }
@@ -317,7 +327,9 @@ impl IsolatedSlave {
         let deadline = self.timeout.map(|t| Instant::now() + t);
         let how = match self.process.close(deadline) {
             Ok((status, false)) => describe(status),
-            Ok((_, true)) => "its pipe closed, and it was killed when it did not end".into(),
+            Ok((_, true)) => {
+                "it could not be waited for, and was killed when it did not end".into()
+            }
             Err(e) => format!("cannot wait for it: {e}"),
         };
         let error = IsolateError::Died {
