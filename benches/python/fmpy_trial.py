@@ -33,7 +33,8 @@ gets, to compare with cosim.
    the Rust and the scipy references is written as ``scipy.<case>.reference_diff``: small
    means both solve the same equations.
 
-Results are written as ``key value...`` lines to ``--out``.
+Results are written as ``key value...`` lines to ``--out``. With ``--trial-only`` only 1. is
+measured (row 12's FMPy trial of ``cargo xtask bench --only isolate``).
 """
 
 import argparse
@@ -262,17 +263,20 @@ def main():
     parser.add_argument("--out", required=True, help="file for the figures")
     parser.add_argument("--rust-solver", help="solver_work.txt of the Rust benchmark")
     parser.add_argument("--quick", action="store_true", help="fewer repetitions")
+    parser.add_argument("--trial-only", action="store_true", help="only the ILC trial (fmpy.trial_s)")
     args = parser.parse_args()
     description = read_model_description(args.fmu)
     unzipped = extract(args.fmu)
     figures = {}
     try:
         bench_trial(unzipped, description, 3 if args.quick else 15, figures)
-        bench_step(unzipped, description, 2000 if args.quick else 20000, figures)
-        bench_simulate(args.fmu, unzipped, description, 5 if args.quick else 30, figures)
+        if not args.trial_only:
+            bench_step(unzipped, description, 2000 if args.quick else 20000, figures)
+            bench_simulate(args.fmu, unzipped, description, 5 if args.quick else 30, figures)
     finally:
         shutil.rmtree(unzipped, ignore_errors=True)
-    bench_solver(read_figures(args.rust_solver) if args.rust_solver else {}, figures)
+    if not args.trial_only:
+        bench_solver(read_figures(args.rust_solver) if args.rust_solver else {}, figures)
     tmp = args.out + ".tmp"
     with open(tmp, "w") as f:
         for key, values in figures.items():

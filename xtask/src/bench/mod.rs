@@ -35,8 +35,11 @@
 //!    default experiment and on a 20 s one, alternating, checked to write the same CSV: the
 //!    cost per communication step of each (the difference of wall times over the difference
 //!    of steps) and their ratio, the median of the pair ratios, beside FMPy's per-step cost of
-//!    row 6 when this run measured it (row 12). `--only isolate` runs only this row
-//!    ([`rows_isolate`]).
+//!    row 6 when this run measured it (row 12, [`rows_isolate`]); then `cosim ilc --isolate`,
+//!    the same in process and FMPy's ILC trial (`fmpy_trial.py --trial-only`) in triples
+//!    with the load average of each, checked to give the same summary.csv and trial 1:
+//!    FMPy's trial over the isolated one ([`rows_isolate_ilc`]). `--only isolate` runs only
+//!    these.
 //!
 //! Then prints the table of medians and ratios against the targets and writes it to
 //! `<target>/bench/table.txt`. `--quick` shortens every measurement (criterion: 0.5 s warm-up,
@@ -47,6 +50,7 @@
 mod experiment;
 mod rows_ilc;
 mod rows_isolate;
+mod rows_isolate_ilc;
 mod rows_learning;
 mod rows_standard;
 mod stats;
@@ -168,6 +172,7 @@ pub fn run(ws: &Workspace, options: Options) -> Result<()> {
         // FMPy's per-step figure of row 6 when this run measured it.
         let fmpy = (options.rows == Rows::All).then(|| out.join("fmpy.txt"));
         rows_isolate::isolate_row(options, &cosim, &fmu, fmpy.as_deref(), &out, &mut t)?;
+        rows_isolate_ilc::isolated_ilc_row(ws, options, &cosim, &fmu, &out, &mut t)?;
     }
     print!("{t}");
     util::write_atomic(&out.join("table.txt"), t.as_bytes())?;
@@ -176,6 +181,18 @@ pub fn run(ws: &Workspace, options: Options) -> Result<()> {
         out.join("table.txt").display()
     );
     Ok(())
+}
+
+/// The Python of the venv that `cargo xtask setup` creates.
+fn venv_python(ws: &Workspace) -> Result<std::path::PathBuf> {
+    let python = ws.root.join(".venv/bin/python");
+    if !python.is_file() {
+        bail!(
+            "{} does not exist: run `cargo xtask setup` first",
+            python.display()
+        );
+    }
+    Ok(python)
 }
 
 /// What a finished benchmark process printed, and how long it ran.

@@ -73,13 +73,7 @@ pub(super) fn standard_rows(
     out: &Path,
     t: &mut String,
 ) -> Result<()> {
-    let python = ws.root.join(".venv/bin/python");
-    if !python.is_file() {
-        bail!(
-            "{} does not exist: run `cargo xtask setup` first",
-            python.display()
-        );
-    }
+    let python = super::venv_python(ws)?;
     let criterion: &[&str] = if options.quick {
         &[
             "--warm-up-time",
