@@ -11,9 +11,9 @@ use std::sync::atomic::{AtomicU32, Ordering};
 use std::time::{Duration, Instant};
 
 /// How long a wait spins before it yields.
-pub(super) const SPIN: Duration = Duration::from_micros(5);
+pub(super) const SPIN: Duration = Duration::from_micros(20);
 /// How long (from its start) a wait yields before it sleeps.
-pub(super) const YIELD: Duration = Duration::from_micros(50);
+pub(super) const YIELD: Duration = Duration::from_micros(200);
 
 /// A word one side changes and the other waits on, with the waiter's flag that says it
 /// sleeps (or is about to).

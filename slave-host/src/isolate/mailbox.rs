@@ -31,21 +31,23 @@ pub(super) const AREA: usize = 16 << 20;
 /// (and its tag byte) fills an area.
 pub(super) const MOST_VALUES: usize = (AREA - 1) / 8;
 
-/// The master's words (a cache line of their own): the batch number, its length, the closing
-/// flag, the master's sleeping flag, and the number of the batch's first call (u64).
+/// The master's words, in one cache line with the first 40 bytes of its batch (a step's
+/// batch of two inputs, a step and a read fits, so it crosses as one line): the batch
+/// number, its length, the number of its first call (u64), the closing flag and the
+/// master's sleeping flag; then the requests area.
 const REQUEST_BATCH: usize = 64;
 const REQUEST_LEN: usize = 68;
-const CLOSED: usize = 72;
-const MASTER_SLEEPING: usize = 76;
-const FIRST_CALL: usize = 80;
-/// The worker's words (another line): the number of the batch answered, the answer's
-/// length, the worker's sleeping flag.
-const ANSWER_BATCH: usize = 128;
-const ANSWER_LEN: usize = 132;
-const WORKER_SLEEPING: usize = 136;
-/// The areas, page-aligned.
-const REQUESTS: usize = 4096;
-const ANSWERS: usize = REQUESTS + AREA;
+const FIRST_CALL: usize = 72;
+const CLOSED: usize = 80;
+const MASTER_SLEEPING: usize = 84;
+const REQUESTS: usize = 88;
+/// The worker's words, likewise at the start of a cache line with the first 48 bytes of its
+/// answer: the number of the batch answered, the answer's length, the worker's sleeping
+/// flag; then the answers area.
+const ANSWER_BATCH: usize = (REQUESTS + AREA).next_multiple_of(64);
+const ANSWER_LEN: usize = ANSWER_BATCH + 4;
+const WORKER_SLEEPING: usize = ANSWER_BATCH + 8;
+const ANSWERS: usize = ANSWER_BATCH + 16;
 /// The length of the whole mapping.
 pub(super) const LEN: usize = ANSWERS + AREA;
 
