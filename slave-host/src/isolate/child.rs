@@ -52,8 +52,12 @@ impl WorkerProcess {
             }
         };
         let mailbox = Mailbox::new(map.clone());
-        // The set-up's batch, empty: the worker answers it with its greeting.
+        // The set-up's batch, empty: the worker answers it with its greeting. The set-up is
+        // call 0 from now on (the worker begins it again once it runs), so that a worker
+        // that hangs before it can say so is timed too.
         mailbox.post_requests(mailbox::SET_UP_BATCH, 0, &[]);
+        let progress = Progress::new(map.clone());
+        progress.begin(0);
         let map_fd = map.raw_fd();
         let mut command = Command::new(program);
         command
@@ -98,7 +102,7 @@ impl WorkerProcess {
         Ok(Self {
             child,
             mailbox,
-            progress: Progress::new(map),
+            progress,
             closed: false,
             tmpdir: Some(tmpdir),
             status: None,

@@ -44,8 +44,8 @@ const REQUESTS: usize = 88;
 /// The worker's words, likewise at the start of a cache line with the first 48 bytes of its
 /// answer: the number of the batch answered, the answer's length, the worker's sleeping
 /// flag; then the answers area.
-const ANSWER_BATCH: usize = (REQUESTS + AREA).next_multiple_of(64);
-const ANSWER_LEN: usize = ANSWER_BATCH + 4;
+pub(super) const ANSWER_BATCH: usize = (REQUESTS + AREA).next_multiple_of(64);
+pub(super) const ANSWER_LEN: usize = ANSWER_BATCH + 4;
 const WORKER_SLEEPING: usize = ANSWER_BATCH + 8;
 const ANSWERS: usize = ANSWER_BATCH + 16;
 /// The length of the whole mapping.

@@ -410,3 +410,70 @@ impl EndingSlave for IsolatedSlave {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    //! The master's side against workers that are shell commands: one that exits, one that
+    //! hangs, one that writes a hostile answer into the shared memory (at descriptor 3).
+    use super::*;
+
+    fn spawn_sh(script: &str, timeout: Option<f64>) -> (Result<(), IsolateError>, Duration) {
+        let isolation = Isolation {
+            program: "/bin/sh".into(),
+            call_timeout: timeout.map(Duration::from_secs_f64),
+        };
+        let args = [OsString::from("-c"), OsString::from(script)];
+        let start = Instant::now();
+        let spawned =
+            IsolatedSlave::spawn::<serde_json::Value>(&isolation, &args, Path::new("X.fmu"));
+        (spawned.map(|_| ()), start.elapsed())
+    }
+
+    #[test]
+    fn a_worker_that_exits_is_named_with_its_status() {
+        let (result, _) = spawn_sh("exit 3", None);
+        let err = result.unwrap_err().to_string();
+        assert!(
+            err.starts_with("the isolated process of FMU X.fmu died in the set-up")
+                && err.ends_with("(exit status 3)"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn a_worker_that_hangs_before_it_starts_is_ended_by_the_timeout() {
+        let (result, took) = spawn_sh("exec sleep 60", Some(0.3));
+        let err = result.unwrap_err().to_string();
+        assert!(
+            err.starts_with("FMU X.fmu: the set-up")
+                && err.ends_with("exceeded --call-timeout 0.3 s; its isolated process was killed"),
+            "{err}"
+        );
+        assert!(
+            took >= Duration::from_millis(300) && took < Duration::from_secs(30),
+            "{took:?}"
+        );
+    }
+
+    #[test]
+    fn an_answer_longer_than_the_limit_is_refused_without_reading_it() {
+        // The answer's length word, then its batch number (little-endian, through the file).
+        let script = format!(
+            "printf '\\377\\377\\377\\377' | dd of=/proc/self/fd/3 bs=1 seek={} conv=notrunc 2>/dev/null; \
+             printf '\\001\\000\\000\\000' | dd of=/proc/self/fd/3 bs=1 seek={} conv=notrunc 2>/dev/null; \
+             exec sleep 60",
+            mailbox::ANSWER_LEN,
+            mailbox::ANSWER_BATCH
+        );
+        let (result, took) = spawn_sh(&script, None);
+        let err = result.unwrap_err().to_string();
+        assert!(
+            err.starts_with(
+                "the isolated process of FMU X.fmu sent a malformed answer to the set-up"
+            ) && err.contains(": an answer of 4294967295 bytes, more than the limit of"),
+            "{err}"
+        );
+        // The worker was killed, not waited for.
+        assert!(took < Duration::from_secs(30), "{took:?}");
+    }
+}
