@@ -1,16 +1,19 @@
-//! Reading a pipe of the protocol: the descriptor is non-blocking, and a read that finds it
+//! Reading the pipes of a service (`service`): the descriptor is non-blocking, and a read that finds it
 //! empty retries for up to [`SPIN`], yielding the processor between tries (the other side
 //! usually answers within microseconds, and a process asleep in `poll` must be woken and
 //! scheduled, which costs more than the FMU's step; yielding rather than spinning hands the
 //! core to the other side when both share it, as on a loaded machine), then waits in
-//! `poll(2)`, until a deadline if there is one. The figures are in docs/reliability.md.
+//! `poll(2)`, until a deadline if there is one. [`AnswerPipe`] is the master's end, timed
+//! by the worker's progress. The figures are in docs/reliability.md.
 
+use super::progress::Progress;
 use std::io::{self, Read};
 use std::os::fd::AsRawFd;
+use std::process::ChildStdout;
 use std::time::{Duration, Instant};
 
 /// How long a read retries (yielding) before it sleeps.
-pub(super) const SPIN: Duration = Duration::from_micros(50);
+const SPIN: Duration = Duration::from_micros(50);
 
 /// How a read ended short.
 #[derive(Debug)]
@@ -19,6 +22,68 @@ pub(super) enum ReadFailure {
     Closed,
     /// The deadline passed.
     TimedOut,
+}
+
+/// The master's end of the answers pipe, buffered.
+pub(super) struct AnswerPipe {
+    answers: ChildStdout,
+    /// Bytes read from `answers` and not yet taken: `buffer[start..end]`.
+    buffer: Vec<u8>,
+    start: usize,
+    end: usize,
+}
+
+impl AnswerPipe {
+    /// Reads `answers` (made non-blocking).
+    pub(super) fn new(answers: ChildStdout) -> io::Result<Self> {
+        set_nonblocking(&answers)?;
+        Ok(Self {
+            answers,
+            buffer: vec![0; 1 << 16],
+            start: 0,
+            end: 0,
+        })
+    }
+
+    /// Reads exactly `out.len()` bytes of answers, waiting at most until `timeout` after the
+    /// worker began its latest call (`progress`; a wait outlasts the timeout while the worker
+    /// goes on beginning calls).
+    pub(super) fn read_exact(
+        &mut self,
+        out: &mut [u8],
+        progress: &Progress,
+        timeout: Option<Duration>,
+    ) -> Result<(), ReadFailure> {
+        let mut filled = 0;
+        while filled < out.len() {
+            if self.start == self.end {
+                self.fill(progress, timeout)?;
+            }
+            let n = (self.end - self.start).min(out.len() - filled);
+            out[filled..filled + n].copy_from_slice(&self.buffer[self.start..self.start + n]);
+            self.start += n;
+            filled += n;
+        }
+        Ok(())
+    }
+
+    /// Reads what the worker has written into the empty buffer (see
+    /// [`AnswerPipe::read_exact`] for how long it waits).
+    fn fill(&mut self, progress: &Progress, timeout: Option<Duration>) -> Result<(), ReadFailure> {
+        loop {
+            let begun = progress.begun();
+            let deadline = timeout.map(|t| progress.last_began() + t);
+            match read_some(&mut self.answers, &mut self.buffer, deadline) {
+                Ok(n) => {
+                    (self.start, self.end) = (0, n);
+                    return Ok(());
+                }
+                // The worker began another call meanwhile: that one's time starts anew.
+                Err(ReadFailure::TimedOut) if progress.begun() != begun => continue,
+                Err(failure) => return Err(failure),
+            }
+        }
+    }
 }
 
 /// Makes `fd` non-blocking.
@@ -36,7 +101,7 @@ pub(super) fn set_nonblocking(fd: &impl AsRawFd) -> io::Result<()> {
 
 /// Reads at least one byte into `buffer` from the non-blocking `pipe` (retrying, then
 /// waiting until `deadline`); returns how many.
-pub(super) fn read_some(
+fn read_some(
     pipe: &mut (impl Read + AsRawFd),
     buffer: &mut [u8],
     deadline: Option<Instant>,

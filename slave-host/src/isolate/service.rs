@@ -4,9 +4,11 @@
 //! 2000 × 2000 G of the reference task). [`IsolatedService`] is the master's side,
 //! [`ServiceChannel`] the worker's. The worker process is the one [`super::IsolatedSlave`]
 //! runs in (`child`: its own process group, its death with the master, its own `TMPDIR`),
-//! with the same shared progress word (`progress`), so a crash, an exit or a timeout of a
-//! request is reported as the slave's are: naming the FMU, the request and the signal or
-//! exit status.
+//! with the same shared progress words (`progress`, in the mapping at `shared::FD`), so a
+//! crash, an exit or a timeout of a request is reported as the slave's are: naming the FMU,
+//! the request and the signal or exit status. Its requests and answers cross the worker's
+//! stdin and stdout (`pipe`), not the mailbox, whose area is smaller than such an answer.
+//! The set-up is call 0 of the progress, request `n` call `n`.
 //!
 //! The messages, all little-endian: the worker's greeting first, as the slave's
 //! (`protocol`: [`protocol::OK`], a u32 length and JSON, or a failure of request 0). A
@@ -19,18 +21,23 @@
 //! cannot make it allocate without bound; the worker refuses a request longer than the
 //! limit its command gives.
 
-use super::child::{describe, WorkerProcess};
-use super::pipe::{set_nonblocking, ReadFailure, RetryingReader};
+use super::child::{describe, WorkerProcess, WorkerStdio};
+use super::mailbox;
+use super::pipe::{set_nonblocking, AnswerPipe, ReadFailure, RetryingReader};
 use super::progress::Progress;
 use super::protocol;
 use super::proxy::{IsolateError, Isolation};
+use super::shared::Mapping;
+use super::worker::quiet_stdio;
 use serde::de::DeserializeOwned;
 use serde::Serialize;
 use std::ffi::OsString;
 use std::fs::File;
 use std::io::{self, BufReader, BufWriter, Read, Write};
-use std::os::fd::{AsRawFd, FromRawFd, OwnedFd};
+use std::os::fd::{FromRawFd, OwnedFd};
 use std::path::Path;
+use std::process::ChildStdin;
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 /// A request: a u64 count and that many f64 follow.
@@ -43,6 +50,10 @@ const PIECE: usize = 8192;
 /// closes the requests pipe, on which the worker ends (it is killed if it has not within a
 /// second), and removes the worker's `TMPDIR`.
 pub struct IsolatedService {
+    /// The worker's stdin, `None` once closed (which tells the worker to end); declared
+    /// before `process`, so that it is closed before the process is waited for on drop.
+    requests: Option<BufWriter<ChildStdin>>,
+    answers: AnswerPipe,
     process: WorkerProcess,
     fmu: String,
     timeout: Option<Duration>,
@@ -65,13 +76,17 @@ impl IsolatedService {
         setup: &str,
     ) -> Result<(Self, T), IsolateError> {
         let fmu = fmu.display().to_string();
-        let process = WorkerProcess::spawn(&isolation.program, args).map_err(|source| {
-            IsolateError::Start {
-                fmu: fmu.clone(),
-                source,
-            }
-        })?;
+        let start = |source| IsolateError::Start {
+            fmu: fmu.clone(),
+            source,
+        };
+        let mut process =
+            WorkerProcess::spawn(&isolation.program, args, WorkerStdio::Piped).map_err(start)?;
+        let (requests, answers) = process.take_pipes().expect("the worker's stdio is piped");
+        let answers = AnswerPipe::new(answers).map_err(start)?;
         let mut service = Self {
+            requests: Some(BufWriter::new(requests)),
+            answers,
             process,
             fmu,
             timeout: isolation.call_timeout,
@@ -114,13 +129,7 @@ impl IsolatedService {
         let mut head = [0u8; 9];
         head[0] = REQUEST;
         head[1..].copy_from_slice(&(request.len() as u64).to_le_bytes());
-        let mut sent = self.process.send(&head);
-        for piece in request.chunks(PIECE) {
-            self.bytes.clear();
-            protocol::put_f64s(&mut self.bytes, piece);
-            sent = sent.and_then(|()| self.process.send(&self.bytes));
-        }
-        if sent.and_then(|()| self.process.flush()).is_err() {
+        if self.send(&head, request).is_err() {
             return Err(self.died(call));
         }
         let mut tag = [0u8; 1];
@@ -150,6 +159,18 @@ impl IsolatedService {
         }
         self.bytes = bytes;
         read.map(|()| Duration::from_nanos(nanos))
+    }
+
+    /// Writes `head` and `values` to the requests pipe and flushes it.
+    fn send(&mut self, head: &[u8], values: &[f64]) -> io::Result<()> {
+        let requests = self.requests.as_mut().ok_or(io::ErrorKind::BrokenPipe)?;
+        requests.write_all(head)?;
+        for piece in values.chunks(PIECE) {
+            self.bytes.clear();
+            protocol::put_f64s(&mut self.bytes, piece);
+            requests.write_all(&self.bytes)?;
+        }
+        requests.flush()
     }
 
     /// The failure the worker sends after [`protocol::FAILED`]: its message, unless the
@@ -189,11 +210,14 @@ impl IsolatedService {
     /// Reads answer bytes of `call`; a worker that ended or exceeded the timeout is an error
     /// naming the call.
     fn read(&mut self, out: &mut [u8], call: &str) -> Result<(), IsolateError> {
-        match self.process.read_exact(out, self.timeout) {
+        match self
+            .answers
+            .read_exact(out, self.process.progress(), self.timeout)
+        {
             Ok(()) => Ok(()),
             Err(ReadFailure::Closed) => Err(self.died(call)),
             Err(ReadFailure::TimedOut) => {
-                self.process.kill();
+                self.kill();
                 let error = IsolateError::TimedOut {
                     fmu: self.fmu.clone(),
                     call: call.to_owned(),
@@ -207,7 +231,7 @@ impl IsolatedService {
 
     /// Kills a worker that broke the protocol (`what`) in `call`, and returns the error.
     fn broken(&mut self, call: &str, what: String) -> IsolateError {
-        self.process.kill();
+        self.kill();
         let error = IsolateError::Protocol {
             fmu: self.fmu.clone(),
             call: call.to_owned(),
@@ -217,8 +241,19 @@ impl IsolatedService {
         error
     }
 
-    /// The error of a worker that ended during `call`, with how it ended.
+    /// Closes the requests pipe and kills the worker.
+    fn kill(&mut self) {
+        self.requests = None;
+        self.process.kill();
+    }
+
+    /// The error of a worker that ended during `call`, with how it ended (it is told to end
+    /// by the requests pipe's close).
     fn died(&mut self, call: &str) -> IsolateError {
+        // A worker that died cannot take the rest; how it ended is what counts.
+        if let Some(mut requests) = self.requests.take() {
+            let _ = requests.flush();
+        }
         let deadline = self.timeout.map(|t| Instant::now() + t);
         let how = match self.process.close(deadline) {
             Ok((status, false)) => describe(status),
@@ -307,7 +342,7 @@ impl ServiceChannel {
             request.resize(count as usize, 0.0);
             protocol::get_f64s(&bytes, &mut request);
             if let Some(progress) = &self.progress {
-                progress.begin();
+                progress.begin(seq);
             }
             let started = Instant::now();
             match answer(&request) {
@@ -331,25 +366,19 @@ impl ServiceChannel {
     }
 }
 
-/// Takes this process's stdin and stdout for a protocol (requests, answers) and the shared
-/// progress its master passed, pointing descriptor 1 at stderr and 0 at `/dev/null`; the
-/// requests are read non-blocking (as [`RetryingReader`] reads them).
+/// Takes this process's stdin and stdout for a protocol (requests, answers) and the progress
+/// in the shared mapping its master passed, pointing descriptor 1 at stderr and 0 at
+/// `/dev/null`; the requests are read non-blocking (as [`RetryingReader`] reads them).
 fn take_protocol_stdio() -> io::Result<(File, File, Option<Progress>)> {
-    // First, before any descriptor is opened: the mapping at progress::FD.
-    let progress = Progress::inherited()?;
+    // First, before any descriptor is opened: the mapping at shared::FD.
+    let progress = Mapping::inherited(mailbox::LEN)?.map(|map| Progress::new(Arc::new(map)));
     let requests = duplicate(0)?;
     let answers = duplicate(1)?;
-    let null = File::open("/dev/null")?;
-    // SAFETY: plain descriptor operations on descriptors this process owns.
-    unsafe {
-        if libc::dup2(2, 1) < 0 || libc::dup2(null.as_raw_fd(), 0) < 0 {
-            return Err(io::Error::last_os_error());
-        }
-    }
+    quiet_stdio()?;
     set_nonblocking(&requests)?;
     // The set-up is call 0.
     if let Some(progress) = &progress {
-        progress.begin();
+        progress.begin(0);
     }
     Ok((File::from(requests), File::from(answers), progress))
 }
