@@ -26,15 +26,16 @@ pub const WORKER_COMMAND: &str = "__fmu-worker";
 /// `--isolate` and `--call-timeout`.
 #[derive(Debug, Clone, Args)]
 pub struct IsolateArgs {
-    /// Run each FMU instance in a child process (this program, over shared memory): a crash,
-    /// abort or exit of the FMU becomes an error naming the FMU, the function and the
-    /// signal or exit status, and what was computed so far is kept (simulate and run: in
-    /// `--out`'s `.partial` file; ilc: the completed trials in summary.csv and the memory;
-    /// sweep: the other sets, the failing set's reason in sweep.csv). For `cosim run` each
-    /// component has a process of its own, and an error also names the component; for
-    /// `cosim sweep` each set's plant; for `cosim ilc` the plant instance the trials run
-    /// through, and for a law that learns from a model (norm-optimal) the model instances of
-    /// its sensitivity too, in a child process of their own.
+    /// Run each FMU instance in a child process (this program, over shared memory; a model
+    /// over pipes): a crash, abort or exit of the FMU becomes an error naming the FMU, the
+    /// function and the signal or exit status, and what was computed so far is kept
+    /// (simulate and run: in `--out`'s `.partial` file; ilc: the completed trials in
+    /// summary.csv and the memory; sweep: the other sets, the failing set's reason in
+    /// sweep.csv). For `cosim run` each component has a process of its own, and an error
+    /// also names the component; for `cosim sweep` each set's plant; for `cosim ilc` the
+    /// plant instance the trials run through, and for a law that learns from a model
+    /// (norm-optimal) the model instances of its sensitivity too, in a child process of
+    /// their own.
     #[arg(long)]
     pub(super) isolate: bool,
     /// With --isolate: an FMI call (the set-up of the instance counting as one), or one

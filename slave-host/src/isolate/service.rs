@@ -421,12 +421,42 @@ mod tests {
 
     /// A worker that is the shell `script` (`printf`, `head -c`), greeted with 7.
     fn spawn(script: &str) -> Result<(IsolatedService, u32), IsolateError> {
+        spawn_timed(script, Duration::from_secs(20))
+    }
+
+    /// [`spawn`] with a call timeout of `timeout`.
+    fn spawn_timed(
+        script: &str,
+        timeout: Duration,
+    ) -> Result<(IsolatedService, u32), IsolateError> {
         let isolation = Isolation {
             program: "/bin/sh".into(),
-            call_timeout: Some(Duration::from_secs(20)),
+            call_timeout: Some(timeout),
         };
         let args = ["-c".into(), OsString::from(script)];
         IsolatedService::spawn(&isolation, &args, Path::new("Fake.fmu"), "the set-up")
+    }
+
+    #[test]
+    fn a_worker_that_hangs_before_it_greets_is_ended_by_the_timeout() {
+        // The shell never begins a call in the shared progress: the set-up is timed from
+        // the spawn.
+        let started = Instant::now();
+        let error = spawn_timed("exec sleep 60", Duration::from_millis(300))
+            .map(|_| ())
+            .unwrap_err()
+            .to_string();
+        let took = started.elapsed();
+        assert!(
+            error.starts_with("FMU Fake.fmu: the set-up")
+                && error
+                    .ends_with("exceeded --call-timeout 0.3 s; its isolated process was killed"),
+            "{error}"
+        );
+        assert!(
+            took >= Duration::from_millis(300) && took < Duration::from_secs(30),
+            "{took:?}"
+        );
     }
 
     #[test]
