@@ -37,6 +37,39 @@ pub fn within(limit: Duration, command: &mut Command) -> (Output, Duration) {
     (child.wait_with_output().unwrap(), elapsed)
 }
 
+/// Starts `command` (stderr piped) in a process group of its own, waits until `progress`
+/// says it has come far enough (failing the test if it ends before or takes longer than
+/// `limit`), then sends SIGINT to its whole group, as a terminal's Ctrl-C does, and returns
+/// its output.
+pub fn interrupt_group_when(
+    command: &mut Command,
+    progress: impl Fn() -> bool,
+    limit: Duration,
+) -> Output {
+    use std::os::unix::process::CommandExt;
+    let mut child = command
+        .process_group(0)
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let started = Instant::now();
+    while !progress() {
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "{command:?} ended early"
+        );
+        assert!(started.elapsed() < limit, "{command:?}: no progress");
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    let group = format!("-{}", child.id());
+    let status = Command::new("kill")
+        .args(["-INT", "--", &group])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    child.wait_with_output().unwrap()
+}
+
 /// `dir/short.csv`: the paper's q_d over 0.25 s, sampled every 10 ms (short trials keep a
 /// norm-optimal G small).
 pub fn short_trajectory(dir: &std::path::Path) -> std::path::PathBuf {

@@ -8,6 +8,8 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::time::Duration;
 
+use crate::cosim_cli::interrupt_group_when;
+
 use test_support::stub::{compile_stub, stub_arm_description, stub_fmu_with};
 
 /// A 0.3 s two-joint reference (30 steps of 0.01 s).
@@ -217,7 +219,6 @@ fn the_stub_arm_runs_all_trials_when_it_misbehaves_in_none() {
 
 #[test]
 fn ctrl_c_to_the_process_group_stops_an_isolated_run_after_its_trial() {
-    use std::os::unix::process::CommandExt;
     let Some(fmu) = test_support::two_link_arm(module_path!()) else {
         return;
     };
@@ -226,34 +227,21 @@ fn ctrl_c_to_the_process_group_stops_an_isolated_run_after_its_trial() {
     std::fs::create_dir(&tmp).unwrap();
     // As a terminal's Ctrl-C does, the signal goes to cosim's whole process group; the
     // worker, in a group of its own, does not get it, and the trial in progress completes.
-    let mut child = Command::new(env!("CARGO_BIN_EXE_cosim"))
-        .args(["ilc", "--trials", "2000", "--isolate", "--fmu"])
-        .arg(&fmu)
-        .arg("--out")
-        .arg(&out)
-        .env("TMPDIR", &tmp)
-        .process_group(0)
-        .stdout(std::process::Stdio::null())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
     let rows = |dir: &Path| {
         std::fs::read_to_string(dir.join("summary.csv"))
             .map_or(0, |s| s.lines().count().saturating_sub(1))
     };
-    let started = std::time::Instant::now();
-    while rows(&out) < 3 {
-        assert!(child.try_wait().unwrap().is_none(), "cosim ilc ended early");
-        assert!(started.elapsed() < Duration::from_secs(120), "no progress");
-        std::thread::sleep(Duration::from_millis(2));
-    }
-    let group = format!("-{}", child.id());
-    let status = Command::new("kill")
-        .args(["-INT", "--", &group])
-        .status()
-        .unwrap();
-    assert!(status.success());
-    let output = child.wait_with_output().unwrap();
+    let output = interrupt_group_when(
+        Command::new(env!("CARGO_BIN_EXE_cosim"))
+            .args(["ilc", "--trials", "2000", "--isolate", "--fmu"])
+            .arg(&fmu)
+            .arg("--out")
+            .arg(&out)
+            .env("TMPDIR", &tmp)
+            .stdout(std::process::Stdio::null()),
+        || rows(&out) >= 3,
+        Duration::from_secs(120),
+    );
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert_eq!(output.status.code(), Some(130), "{stderr}");
     let stopped: usize = stderr

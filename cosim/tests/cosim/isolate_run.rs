@@ -4,6 +4,7 @@
 //! FMU, the function and the signal (or the timeout), and the rows computed so far are kept
 //! in `--out`'s `.partial` file, with no process and no unpacked FMU left, as after a Ctrl-C.
 
+use crate::cosim_cli::interrupt_group_when;
 use crate::isolate_ilc::processes_mentioning;
 use crate::system_fixtures::*;
 
@@ -254,46 +255,32 @@ fn a_hanging_component_is_ended_by_the_call_timeout() {
 
 #[test]
 fn ctrl_c_to_the_process_group_ends_an_isolated_run_keeping_the_rows() {
-    use std::os::unix::process::CommandExt;
     let dir = tempfile::tempdir().unwrap();
     let system = stub_chain(dir.path(), &[]);
     let tmp = dir.path().join("tmp");
     std::fs::create_dir(&tmp).unwrap();
     // As a terminal's Ctrl-C does, the signal goes to cosim's whole process group; the
     // workers, in groups of their own, do not get it: cosim ends them and exits 130.
-    let mut child = Command::new(env!("CARGO_BIN_EXE_cosim"))
-        .arg("run")
-        .arg(&system)
-        .args([
-            "--stop",
-            "50000",
-            "--step",
-            "0.01",
-            "--isolate",
-            "--out",
-            "out.csv",
-        ])
-        .current_dir(dir.path())
-        .env("TMPDIR", &tmp)
-        .process_group(0)
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
     let partial = dir.path().join("out.csv.partial");
     let rows = || std::fs::read_to_string(&partial).map_or(0, |s| s.lines().count());
-    let started = std::time::Instant::now();
-    while rows() < 100 {
-        assert!(child.try_wait().unwrap().is_none(), "cosim run ended early");
-        assert!(started.elapsed() < Duration::from_secs(60), "no progress");
-        std::thread::sleep(Duration::from_millis(2));
-    }
-    let group = format!("-{}", child.id());
-    let status = Command::new("kill")
-        .args(["-INT", "--", &group])
-        .status()
-        .unwrap();
-    assert!(status.success());
-    let output = child.wait_with_output().unwrap();
+    let output = interrupt_group_when(
+        Command::new(env!("CARGO_BIN_EXE_cosim"))
+            .arg("run")
+            .arg(&system)
+            .args([
+                "--stop",
+                "50000",
+                "--step",
+                "0.01",
+                "--isolate",
+                "--out",
+                "out.csv",
+            ])
+            .current_dir(dir.path())
+            .env("TMPDIR", &tmp),
+        || rows() >= 100,
+        Duration::from_secs(60),
+    );
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert_eq!(output.status.code(), Some(130), "{stderr}");
     assert!(rows() >= 100, "the rows computed stay in out.csv.partial");
