@@ -3,7 +3,8 @@
 //! fails. `cargo xtask test --only STAGE` runs one stage alone.
 //!
 //! The Rust tests run in the `ci` profile ([`test_build::PROFILE`]): the release profile at
-//! opt-level 1, with the learning laws and the linear algebra under them at 3, which
+//! opt-level 0, with the learning laws and the linear algebra under them at 3 and the FMUs,
+//! the FMI layers and the parsers every run goes through at 1, which
 //! compiles in far less time than a full release build; the physics-heavy tests still run
 //! many times faster than in a debug build, and see the numbers a release build computes.
 //! Every stage after `fmt` builds with the same profile and the same features, so each

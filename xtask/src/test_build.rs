@@ -87,8 +87,8 @@ impl Artifacts {
 /// What the test build and the test stages that run it cover: the workspace without `xtask`
 /// (tested in its own debug build, which `cargo xtask` has already compiled) and without
 /// `ilcosim-benches` (criterion and its dependencies are for `cargo xtask bench`), in the
-/// `ci` profile of the root `Cargo.toml` (the release profile at opt-level 1, with the
-/// learning laws and linear algebra at 3). Every stage uses the same scope, so cargo resolves
+/// `ci` profile of the root `Cargo.toml` (the release profile at opt-level 0, with the
+/// learning laws and linear algebra at 3 and the FMUs, FMI layers and parsers at 1). Every stage uses the same scope, so cargo resolves
 /// the same features and reuses the build.
 pub const SCOPE: [&str; 7] = [
     "--workspace",
