@@ -32,10 +32,15 @@
 //! simulation is skipped with a warning: graphical elements (geometry, notes),
 //! `SignalDictionaries`, and annotations of other tools. Everything else not in the SSP 1.0
 //! schema is an error naming the element and line.
+//!
+//! [`plan`] checks a read system against its components' model descriptions (ports,
+//! connections, units, parameter values, external inputs, component steps, the Gauss-Seidel
+//! order) and plans its run, each problem a [`plan::PlanError`] naming the elements.
 
 mod error;
 mod model;
 mod package;
+pub mod plan;
 mod read;
 mod scan;
 mod xml;

@@ -6,9 +6,9 @@
 //! ([`ComponentPorts`]); its outputs are its outputs the system reads (all but Strings).
 //! Integer and Boolean values cross as `f64`, which is exact for every `i32` and for 0 and 1.
 
-use super::plan::SystemPlan;
 use crate::master::{EndingSlave, Slave, SlaveError};
 use fmi_import::{Assignment, Fmu, ImportError, Instance, ValueType, VariableRefs};
+use ssp::plan::SystemPlan;
 
 /// The value of an input that has not been given one yet (a link whose source has not been
 /// read at the first communication point): [`ComponentSlave::set_inputs`] leaves such an

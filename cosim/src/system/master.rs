@@ -15,7 +15,7 @@ use result_files::ColumnKind;
 
 use super::component::{ComponentPorts, ComponentSlave, UNSET};
 use super::error::SystemError;
-use super::plan::{Algorithm, Node, SystemPlan};
+use ssp::plan::{Algorithm, Node, PlanError, SystemPlan};
 
 /// One component as the system drives it: its slave, its input values, its outputs as last
 /// read.
@@ -307,12 +307,13 @@ fn check_numeric_links(plan: &SystemPlan) -> Result<(), SystemError> {
         .iter()
         .find(|l| l.value_type == ValueType::String)
     {
-        Some(link) => Err(SystemError::Unsupported {
+        Some(link) => Err(PlanError::Unsupported {
             what: format!("String connection {}", link.connection),
             reason: "values pass between components as numbers (Real, Integer, Enumeration, \
                      Boolean); bind the String as a parameter instead"
                 .into(),
-        }),
+        }
+        .into()),
         None => Ok(()),
     }
 }

@@ -17,10 +17,10 @@
 //!
 //! # Checks before running
 //!
-//! [`SystemPlan::new`] checks the SSP against the FMUs' model descriptions before anything is
-//! instantiated, each problem a [`SystemError`] naming the elements: every declared connector
-//! names an FMU variable whose causality matches the connector's kind and whose type (and unit)
-//! match a declared type; every connection names existing elements and declared connectors; no
+//! [`SystemPlan::new`] (`ssp::plan`) checks the SSP against the FMUs' model descriptions before
+//! anything is instantiated, each problem a [`PlanError`] naming the elements: every declared
+//! connector names an FMU variable whose causality matches the connector's kind and whose type
+//! (and unit) match a declared type; every connection names existing elements and declared connectors; no
 //! connection appears twice (also with start and end swapped); between components a connection
 //! joins an output to an input (the standard's other case, calculatedParameter → parameter, is
 //! reported as not implemented), between the system and a component the two kinds are equal
@@ -28,7 +28,7 @@
 //! initialization; a system output merely exposes a component output); both ends have the same
 //! type (enumerations: the same items); Real units measure the same quantity (different scales
 //! are converted linearly, unless `suppressUnitConversion`); no input is driven twice; and under
-//! Gauss-Seidel the dependency graph has no cycle ([`SystemError::AlgebraicLoop`] names it,
+//! Gauss-Seidel the dependency graph has no cycle ([`PlanError::AlgebraicLoop`] names it,
 //! `A.y -> B.u -> B.y -> A.u -> A.y`).
 //!
 //! # Parameters
@@ -52,7 +52,7 @@
 //! feedthrough from an external input show the value held over the step that ended at t_k;
 //! row 0 is recorded after the values of t_0 are set. Each
 //! column must name an input connector of the system that drives at least one component input,
-//! all of them Real; anything else is a [`SystemError::ExternalInput`] naming the column and
+//! all of them Real; anything else is a [`PlanError::ExternalInput`] naming the column and
 //! listing the system's input connectors. Such a connector needs no bound value; one bound all
 //! the same applies before initialization.
 //!
@@ -103,17 +103,15 @@
 
 mod component;
 mod error;
-mod graph;
 mod master;
-mod plan;
 mod run;
 
 pub use component::{ComponentPorts, ComponentSlave, UNSET};
 pub use error::SystemError;
 pub use master::SystemSlave;
 pub use model_description::units::Conversion;
-pub use plan::{
-    Algorithm, ComponentPlan, ExternalInput, InputTarget, Link, Node, OutputPlan, PlanOptions,
-    SystemPlan,
-};
 pub use run::{open_fmus, run, RunOptions, SystemRun, SystemSetup};
+pub use ssp::plan::{
+    Algorithm, ComponentPlan, ExternalInput, InputTarget, Link, Node, OutputPlan, PlanError,
+    PlanOptions, SystemPlan,
+};

@@ -11,7 +11,7 @@ use ssp::Ssp;
 
 use super::error::SystemError;
 use super::master::SystemSlave;
-use super::plan::{Algorithm, PlanOptions, SystemPlan};
+use ssp::plan::{Algorithm, PlanOptions, SystemPlan};
 
 /// The settings of [`run`]; `None` takes the default.
 #[derive(Debug, Clone, PartialEq)]

@@ -4,7 +4,9 @@
 
 use crate::system_fixtures;
 
-use cosim::system::{Algorithm, Conversion, ExternalInput, InputTarget, Node, SystemError};
+use cosim::system::{
+    Algorithm, Conversion, ExternalInput, InputTarget, Node, PlanError, SystemError,
+};
 use fmi_import::{Assignment, Value};
 use system_fixtures::*;
 
@@ -24,7 +26,10 @@ fn two_boxes(connections: &[String]) -> String {
 #[test]
 fn dangling_connections_name_what_is_missing_and_what_exists() {
     let err = plan(&two_boxes(&[connection("X", "y", "B", "u")])).unwrap_err();
-    assert!(matches!(err, SystemError::Dangling { .. }), "{err}");
+    assert!(
+        matches!(err, SystemError::Plan(PlanError::Dangling { .. })),
+        "{err}"
+    );
     assert_mentions(
         &err,
         &[
@@ -76,7 +81,10 @@ fn dangling_connections_name_what_is_missing_and_what_exists() {
         "",
     );
     let err = plan(&text).unwrap_err();
-    assert!(matches!(err, SystemError::Dangling { .. }), "{err}");
+    assert!(
+        matches!(err, SystemError::Plan(PlanError::Dangling { .. })),
+        "{err}"
+    );
     assert_mentions(
         &err,
         &[
@@ -93,7 +101,10 @@ fn dangling_connections_name_what_is_missing_and_what_exists() {
 fn duplicate_connections_are_found_also_with_start_and_end_swapped() {
     let once = connection("A", "y", "B", "u");
     let err = plan(&two_boxes(&[once.clone(), once.clone()])).unwrap_err();
-    assert!(matches!(err, SystemError::Duplicate { .. }), "{err}");
+    assert!(
+        matches!(err, SystemError::Plan(PlanError::Duplicate { .. })),
+        "{err}"
+    );
     assert_mentions(
         &err,
         &[
@@ -129,7 +140,10 @@ fn connections_join_an_output_to_an_input_whatever_their_order() {
         ),
     ] {
         let err = plan(&two_boxes(&[c])).unwrap_err();
-        assert!(matches!(err, SystemError::Direction { .. }), "{err}");
+        assert!(
+            matches!(err, SystemError::Plan(PlanError::Direction { .. })),
+            "{err}"
+        );
         assert_mentions(&err, &[kinds, "must join an output to an input"]);
     }
     // start/end do not say the direction: the output is the source.
@@ -139,7 +153,10 @@ fn connections_join_an_output_to_an_input_whatever_their_order() {
     assert_eq!((p.links[0].component, p.links[0].input.as_str()), (1, "u"));
     // The standard's parameter connections are reported, not dropped.
     let err = plan(&two_boxes(&[connection("A", "cp", "B", "k")])).unwrap_err();
-    assert!(matches!(err, SystemError::Unsupported { .. }), "{err}");
+    assert!(
+        matches!(err, SystemError::Plan(PlanError::Unsupported { .. })),
+        "{err}"
+    );
     assert_mentions(
         &err,
         &["connection A.cp -> B.k", "calculatedParameter -> parameter"],
@@ -184,7 +201,10 @@ fn both_ends_have_the_same_type() {
         ),
     ] {
         let err = plan(&two_boxes(&[c])).unwrap_err();
-        assert!(matches!(err, SystemError::Type { .. }), "{err}");
+        assert!(
+            matches!(err, SystemError::Plan(PlanError::Type { .. })),
+            "{err}"
+        );
         assert_mentions(&err, &["type mismatch", want]);
     }
     let ok = [
@@ -198,7 +218,10 @@ fn both_ends_have_the_same_type() {
 #[test]
 fn units_of_different_quantities_are_rejected_and_scales_converted() {
     let err = plan(&two_boxes(&[connection("A", "y", "B", "speed")])).unwrap_err();
-    assert!(matches!(err, SystemError::Unit { .. }), "{err}");
+    assert!(
+        matches!(err, SystemError::Plan(PlanError::Unit { .. })),
+        "{err}"
+    );
     assert_mentions(
         &err,
         &[
@@ -240,7 +263,10 @@ fn an_input_is_driven_by_one_connection_only() {
         "",
     );
     let err = plan(&text).unwrap_err();
-    assert!(matches!(err, SystemError::DrivenTwice { .. }), "{err}");
+    assert!(
+        matches!(err, SystemError::Plan(PlanError::DrivenTwice { .. })),
+        "{err}"
+    );
     assert_mentions(
         &err,
         &["C.u is driven twice: by A.y -> C.u and by C.u -> B.z"],
@@ -273,7 +299,7 @@ fn connectors_must_fit_the_fmu_variables_they_name() {
         ),
     ] {
         let err = plan(&one(connector, after)).unwrap_err();
-        assert!(matches!(err, SystemError::Connector { .. }), "{err}");
+        assert!(matches!(err, SystemError::Plan(PlanError::Connector { .. })), "{err}");
         assert_mentions(&err, &["connector '", "of component 'A'", want]);
     }
     // A fitting declaration (unit under another name with the same definition) passes.
@@ -287,7 +313,7 @@ fn connectors_must_fit_the_fmu_variables_they_name() {
 /// The cycle of an algebraic-loop error.
 fn cycle(err: SystemError) -> Vec<String> {
     match err {
-        SystemError::AlgebraicLoop { cycle } => cycle,
+        SystemError::Plan(PlanError::AlgebraicLoop { cycle }) => cycle,
         other => panic!("expected an algebraic loop, got: {other}"),
     }
 }
@@ -488,7 +514,7 @@ fn bad_parameter_values_name_the_parameter_and_the_problem() {
         (parameter("k", "Real", "1", Some("m/s")), "unit mismatch"),
     ] {
         let err = bound(&bindings(&inline_binding("", &p)), "").unwrap_err();
-        assert!(matches!(err, SystemError::Parameter { .. }), "{err}");
+        assert!(matches!(err, SystemError::Plan(PlanError::Parameter { .. })), "{err}");
         assert_mentions(&err, &["parameter '", "inline parameter set bound to component 'A'", want]);
     }
 }
@@ -672,7 +698,10 @@ fn external_inputs_are_connected_real_input_connectors_of_the_system() {
     ];
     for (inputs, want) in cases {
         let err = plan_inputs(&text, inputs).unwrap_err();
-        assert!(matches!(err, SystemError::ExternalInput { .. }), "{err}");
+        assert!(
+            matches!(err, SystemError::Plan(PlanError::ExternalInput { .. })),
+            "{err}"
+        );
         assert_mentions(&err, want);
     }
 }
@@ -718,7 +747,10 @@ fn component_steps_must_divide_the_system_step() {
         ),
     ] {
         let err = plan_with(&annotated("2.5e-4"), Algorithm::Jacobi, &steps).unwrap_err();
-        assert!(matches!(err, SystemError::ComponentStep { .. }), "{err}");
+        assert!(
+            matches!(err, SystemError::Plan(PlanError::ComponentStep { .. })),
+            "{err}"
+        );
         assert_mentions(&err, &[want]);
     }
 }

@@ -18,7 +18,7 @@ use std::path::Path;
 use cosim::master::{
     recorded_outputs, simulate, FmuSlave, InputTable, Restart, SimulationSpec, SlaveSetup,
 };
-use cosim::system::{run, Algorithm, RunOptions, SystemError, SystemRun};
+use cosim::system::{run, Algorithm, PlanError, RunOptions, SystemError, SystemRun};
 use fmi_import::{Fmu, Instance, ValueType, VariableRefs};
 use system_fixtures::*;
 
@@ -398,7 +398,7 @@ fn an_algebraic_loop_through_the_arms_is_named_and_jacobi_runs_it() {
         "",
     );
     let err = run_ssd(&fmu, &text, &[], &options(Algorithm::GaussSeidel)).unwrap_err();
-    let SystemError::AlgebraicLoop { cycle } = &err else {
+    let SystemError::Plan(PlanError::AlgebraicLoop { cycle }) = &err else {
         panic!("expected an algebraic loop: {err}");
     };
     // A.τ_f (depends on A.τ1, A.τ2) -> B.τ -> B.τ_f -> A.τ -> back.

@@ -19,7 +19,7 @@ pub fn plan_full(
     let ssp = ssp::read(dir.ssd())?;
     let descriptions = vec![box_md(); ssp.structure.system.components.len()];
     let owned = |names: &[&str]| names.iter().map(|n| (*n).to_owned()).collect();
-    SystemPlan::new(
+    let plan = SystemPlan::new(
         &ssp.structure,
         &descriptions,
         &PlanOptions {
@@ -31,7 +31,8 @@ pub fn plan_full(
                 .collect(),
             external_inputs: owned(external_inputs),
         },
-    )
+    )?;
+    Ok(plan)
 }
 
 /// [`plan_full`] without external inputs.

@@ -5,14 +5,14 @@ use std::collections::BinaryHeap;
 
 /// A directed graph on the nodes `0..n`.
 #[derive(Debug, Clone)]
-pub(crate) struct Graph {
+pub(super) struct Graph {
     successors: Vec<Vec<usize>>,
     predecessors: Vec<Vec<usize>>,
 }
 
 impl Graph {
     /// A graph with `n` nodes and no edges.
-    pub(crate) fn new(n: usize) -> Self {
+    pub(super) fn new(n: usize) -> Self {
         Self {
             successors: vec![Vec::new(); n],
             predecessors: vec![Vec::new(); n],
@@ -20,7 +20,7 @@ impl Graph {
     }
 
     /// Adds the edge `from → to`.
-    pub(crate) fn add_edge(&mut self, from: usize, to: usize) {
+    pub(super) fn add_edge(&mut self, from: usize, to: usize) {
         self.successors[from].push(to);
         self.predecessors[to].push(from);
     }
@@ -28,7 +28,7 @@ impl Graph {
     /// All nodes with every edge going forward (Kahn's algorithm, always taking the smallest
     /// ready node), or, if the graph has a cycle, one cycle: its nodes in edge order starting
     /// at its smallest node, that node repeated at the end.
-    pub(crate) fn topological_order(&self) -> Result<Vec<usize>, Vec<usize>> {
+    pub(super) fn topological_order(&self) -> Result<Vec<usize>, Vec<usize>> {
         let n = self.successors.len();
         let mut waiting: Vec<usize> = self.predecessors.iter().map(Vec::len).collect();
         let mut ready: BinaryHeap<Reverse<usize>> =

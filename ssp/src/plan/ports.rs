@@ -28,7 +28,7 @@ impl<'s> Builder<'s> {
         &mut self,
         c: usize,
         component: &'s Component,
-    ) -> Result<(), SystemError> {
+    ) -> Result<(), PlanError> {
         let md = self.md(c);
         let mut ports = HashMap::new();
         for connector in &component.connectors {
@@ -48,10 +48,10 @@ impl<'s> Builder<'s> {
         Ok(())
     }
 
-    fn port(&self, c: usize, connector: &'s Connector) -> Result<Port<'s>, SystemError> {
+    fn port(&self, c: usize, connector: &'s Connector) -> Result<Port<'s>, PlanError> {
         let md = self.md(c);
         let component = self.component(c);
-        let problem = |problem: String| SystemError::Connector {
+        let problem = |problem: String| PlanError::Connector {
             component: component.name.clone(),
             connector: connector.name.clone(),
             problem,
@@ -63,7 +63,7 @@ impl<'s> Builder<'s> {
         else {
             let inputs = md.inputs().map(|v| &v.name);
             let outputs = md.outputs().map(|v| &v.name);
-            return Err(SystemError::Dangling {
+            return Err(PlanError::Dangling {
                 what: format!(
                     "connector '{}' of component '{}'",
                     connector.name, component.name
@@ -161,9 +161,9 @@ impl<'s> Builder<'s> {
     }
 
     /// Resolves one end of `connection` (`label` for messages).
-    pub(super) fn end(&self, r: &ConnectorRef, label: &str) -> Result<End<'s, '_>, SystemError> {
+    pub(super) fn end(&self, r: &ConnectorRef, label: &str) -> Result<End<'s, '_>, PlanError> {
         let system = &self.structure.system;
-        let dangling = |problem: String| SystemError::Dangling {
+        let dangling = |problem: String| PlanError::Dangling {
             what: format!("connection {label}"),
             problem,
         };

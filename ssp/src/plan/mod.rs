@@ -13,16 +13,17 @@ use model_description::{
     Causality, Initial, ModelDescription, ScalarVariable, Variability, VariableKind, VariableType,
 };
 
-use crate::system::error::SystemError;
-use crate::system::graph::Graph;
-use fmi_import::{parse_value, Assignment, ValueType};
-use model_description::units::{conversion, variable_unit, Conversion, UnitRef};
-use ssp::{
+use crate::{
     Component, Connection, Connector, ConnectorKind, ConnectorRef, ConnectorType, ParameterValue,
     System, SystemStructure, Unit,
 };
+use fmi_import::{parse_value, Assignment, ValueType};
+use graph::Graph;
+use model_description::units::{conversion, variable_unit, Conversion, UnitRef};
 
 mod connections;
+mod error;
+mod graph;
 mod inputs;
 mod order;
 mod ports;
@@ -30,7 +31,9 @@ mod ports;
 use connections::{items_text, kind_name};
 use order::substeps;
 
-/// The co-simulation algorithm (see the [module docs](super) for the exact semantics).
+pub use error::PlanError;
+
+/// The co-simulation algorithm (cosim's `system` module documents the exact semantics).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Algorithm {
     /// Every input at t_k is set from the outputs as read at t_k before any input is set:
@@ -184,15 +187,15 @@ pub struct SystemPlan {
 
 impl SystemPlan {
     /// Checks `structure` against `descriptions` (one per component, in order) and plans
-    /// the run. Every problem is a [`SystemError`] naming the elements concerned.
+    /// the run. Every problem is a [`PlanError`] naming the elements concerned.
     pub fn new(
         structure: &SystemStructure,
         descriptions: &[&ModelDescription],
         options: &PlanOptions,
-    ) -> Result<Self, SystemError> {
+    ) -> Result<Self, PlanError> {
         let system = &structure.system;
         if descriptions.len() != system.components.len() {
-            return Err(SystemError::Setting(format!(
+            return Err(PlanError::Setting(format!(
                 "{} model descriptions for the {} components of system '{}'",
                 descriptions.len(),
                 system.components.len(),

@@ -7,7 +7,7 @@ impl<'s> Builder<'s> {
     /// (`n..`); a link follows its source output, and an output follows every link into an
     /// input it depends on (ModelStructure/Outputs: no `dependencies` attribute means all
     /// inputs, an empty one none).
-    pub(super) fn order(&self) -> Result<Vec<Node>, SystemError> {
+    pub(super) fn order(&self) -> Result<Vec<Node>, PlanError> {
         let n = self.outputs.len();
         let mut graph = Graph::new(n + self.links.len());
         for (l, link) in self.links.iter().enumerate() {
@@ -38,7 +38,7 @@ impl<'s> Builder<'s> {
         };
         match graph.topological_order() {
             Ok(order) => Ok(order.into_iter().map(node).collect()),
-            Err(cycle) => Err(SystemError::AlgebraicLoop {
+            Err(cycle) => Err(PlanError::AlgebraicLoop {
                 cycle: cycle
                     .into_iter()
                     .map(|i| match node(i) {
@@ -62,11 +62,11 @@ impl<'s> Builder<'s> {
 pub(super) fn substeps(
     structure: &SystemStructure,
     options: &PlanOptions,
-) -> Result<Vec<usize>, SystemError> {
+) -> Result<Vec<usize>, PlanError> {
     let components = &structure.system.components;
     for (name, _) in &options.component_steps {
         if !components.iter().any(|c| &c.name == name) {
-            return Err(SystemError::ComponentStep {
+            return Err(PlanError::ComponentStep {
                 component: name.clone(),
                 problem: format!(
                     "no such component in system '{}' (components: {})",
@@ -89,7 +89,7 @@ pub(super) fn substeps(
             let Some(h_c) = chosen else {
                 return Ok(1);
             };
-            let problem = |problem: String| SystemError::ComponentStep {
+            let problem = |problem: String| PlanError::ComponentStep {
                 component: c.name.clone(),
                 problem,
             };

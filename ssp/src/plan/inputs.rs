@@ -10,9 +10,9 @@ impl<'s> Builder<'s> {
     pub(super) fn external_inputs(
         &self,
         names: &[String],
-    ) -> Result<Vec<ExternalInput>, SystemError> {
+    ) -> Result<Vec<ExternalInput>, PlanError> {
         let system = &self.structure.system;
-        let problem = |connector: &str, problem: String| SystemError::ExternalInput {
+        let problem = |connector: &str, problem: String| PlanError::ExternalInput {
             connector: connector.to_owned(),
             system: system.name.clone(),
             problem,
@@ -90,7 +90,7 @@ impl<'s> Builder<'s> {
     pub(super) fn parameters(
         &mut self,
         external: &[String],
-    ) -> Result<Vec<Vec<Assignment>>, SystemError> {
+    ) -> Result<Vec<Vec<Assignment>>, PlanError> {
         let structure = self.structure;
         let system = &structure.system;
         let mut assignments: Vec<Vec<Assignment>> = vec![Vec::new(); system.components.len()];
@@ -172,7 +172,7 @@ impl<'s> Builder<'s> {
                 } else {
                     ""
                 };
-                return Err(SystemError::Unbound {
+                return Err(PlanError::Unbound {
                     connector: value.connector.name.clone(),
                     kind: value.connector.kind,
                     system: system.name.clone(),
@@ -226,8 +226,8 @@ pub(super) fn assignment(
     units: &[&[Unit]],
     name: &str,
     source: &str,
-) -> Result<Assignment, SystemError> {
-    let problem = |problem: String| SystemError::Parameter {
+) -> Result<Assignment, PlanError> {
+    let problem = |problem: String| PlanError::Parameter {
         parameter: name.to_owned(),
         source_name: source.to_owned(),
         problem,

@@ -5,7 +5,7 @@ use super::*;
 
 impl<'s> Builder<'s> {
     /// Checks every connection and turns it into a link or a system value.
-    pub(super) fn connect(&mut self) -> Result<(), SystemError> {
+    pub(super) fn connect(&mut self) -> Result<(), PlanError> {
         let structure = self.structure;
         let mut seen: HashMap<(String, String), String> = HashMap::new();
         let mut driven: HashMap<String, String> = HashMap::new();
@@ -21,13 +21,13 @@ impl<'s> Builder<'s> {
             if let Some(first) =
                 seen.insert((source.to_string(), target.to_string()), label.clone())
             {
-                return Err(SystemError::Duplicate {
+                return Err(PlanError::Duplicate {
                     connection: label,
                     first,
                 });
             }
             if let Some(first) = driven.insert(target.to_string(), label.clone()) {
-                return Err(SystemError::DrivenTwice {
+                return Err(PlanError::DrivenTwice {
                     input: target.to_string(),
                     first,
                     second: label,
@@ -49,8 +49,8 @@ impl<'s> Builder<'s> {
         label: &str,
         start: End<'s, '_>,
         end: End<'s, '_>,
-    ) -> Result<Classified<'s>, SystemError> {
-        let direction = |problem: String| SystemError::Direction {
+    ) -> Result<Classified<'s>, PlanError> {
+        let direction = |problem: String| PlanError::Direction {
             connection: label.to_owned(),
             problem,
         };
@@ -61,7 +61,7 @@ impl<'s> Builder<'s> {
                     (ConnectorKind::Input, ConnectorKind::Output) => (b, pb, a, pa, true),
                     (ConnectorKind::CalculatedParameter, ConnectorKind::Parameter)
                     | (ConnectorKind::Parameter, ConnectorKind::CalculatedParameter) => {
-                        return Err(SystemError::Unsupported {
+                        return Err(PlanError::Unsupported {
                             what: format!("connection {label}"),
                             reason: "parameter connections between components \
                                      (calculatedParameter -> parameter) are not implemented"
@@ -82,12 +82,10 @@ impl<'s> Builder<'s> {
                 };
                 check_type(label, from_ref, pf, to_ref, pt)?;
                 let unit = match (&pf.unit, &pt.unit) {
-                    (Some(u), Some(v)) => {
-                        conversion(u, v).map_err(|problem| SystemError::Unit {
-                            connection: label.to_owned(),
-                            problem: format!("{from_ref} has unit {problem} with {to_ref}"),
-                        })?
-                    }
+                    (Some(u), Some(v)) => conversion(u, v).map_err(|problem| PlanError::Unit {
+                        connection: label.to_owned(),
+                        problem: format!("{from_ref} has unit {problem} with {to_ref}"),
+                    })?,
                     _ => None,
                 };
                 Ok(Classified {
@@ -141,7 +139,7 @@ impl<'s> Builder<'s> {
                         source: system_ref,
                         target: comp_ref,
                     }),
-                    ConnectorKind::CalculatedParameter => Err(SystemError::Unsupported {
+                    ConnectorKind::CalculatedParameter => Err(PlanError::Unsupported {
                         what: format!("connection {label}"),
                         reason: "calculated parameters are not passed between components and \
                                  the system"
@@ -149,7 +147,7 @@ impl<'s> Builder<'s> {
                     }),
                 }
             }
-            (End::System(_), End::System(_)) => Err(SystemError::Unsupported {
+            (End::System(_), End::System(_)) => Err(PlanError::Unsupported {
                 what: format!("connection {label}"),
                 reason: "connections between two connectors of the system itself are not \
                          implemented"
@@ -166,7 +164,7 @@ impl<'s> Builder<'s> {
         s: &Connector,
         comp_ref: &ConnectorRef,
         port: &Port,
-    ) -> Result<Option<Conversion>, SystemError> {
+    ) -> Result<Option<Conversion>, PlanError> {
         let Some(ty) = &s.ty else {
             return Ok(None);
         };
@@ -181,7 +179,7 @@ impl<'s> Builder<'s> {
             _ => false,
         };
         if !fits {
-            return Err(SystemError::Type {
+            return Err(PlanError::Type {
                 connection: label.to_owned(),
                 from: format!("system connector '{}'", s.name),
                 from_type: ty.name().to_owned(),
@@ -193,7 +191,7 @@ impl<'s> Builder<'s> {
             return Ok(None);
         };
         let declared = Self::unit_ref(name, &[&self.structure.units]);
-        conversion(&declared, actual).map_err(|problem| SystemError::Unit {
+        conversion(&declared, actual).map_err(|problem| PlanError::Unit {
             connection: label.to_owned(),
             problem: format!(
                 "system connector '{}' has unit {problem} with {comp_ref}",
@@ -243,12 +241,12 @@ pub(super) fn check_type(
     from: &Port,
     to_ref: &ConnectorRef,
     to: &Port,
-) -> Result<(), SystemError> {
+) -> Result<(), PlanError> {
     let same = from.variable.kind() == to.variable.kind() && from.items == to.items;
     if same {
         Ok(())
     } else {
-        Err(SystemError::Type {
+        Err(PlanError::Type {
             connection: label.to_owned(),
             from: from_ref.to_string(),
             from_type: from.type_label.clone(),
