@@ -97,6 +97,9 @@ impl MixedRefs {
             return instance.get_reals(&self.real.refs, values);
         }
         if !self.real.slots.is_empty() {
+            // As the master's own buffers do: a value the FMU does not write reads as NaN,
+            // not as the one of the call before.
+            self.real.buffer.fill(f64::NAN);
             instance.get_reals(&self.real.refs, &mut self.real.buffer)?;
             for (&slot, &v) in self.real.slots.iter().zip(&self.real.buffer) {
                 values[slot] = v;

@@ -6,8 +6,8 @@
 //! ([`ComponentPorts`]); its outputs are its outputs the system reads (all but Strings).
 //! Integer and Boolean values cross as `f64`, which is exact for every `i32` and for 0 and 1.
 
-use crate::master::{EndingSlave, Slave, SlaveError};
-use fmi_import::{Assignment, Fmu, ImportError, Instance, ValueType, VariableRefs};
+use crate::master::{EndingSlave, MixedRefs, Slave, SlaveError};
+use fmi_import::{Assignment, Fmu, ImportError, Instance, ValueType};
 use ssp::plan::SystemPlan;
 
 /// The value of an input that has not been given one yet (a link whose source has not been
@@ -63,8 +63,9 @@ impl ComponentPorts {
 /// An initialized instance of one component of a system.
 pub struct ComponentSlave {
     instance: Instance,
-    inputs: Vec<VariableRefs>,
-    outputs: Vec<VariableRefs>,
+    /// One per input: each is set on its own, so that an [`UNSET`] one can be left out.
+    inputs: Vec<MixedRefs>,
+    outputs: MixedRefs,
     parameters: Vec<Assignment>,
     start: f64,
     stop: f64,
@@ -81,16 +82,15 @@ impl ComponentSlave {
         stop: f64,
     ) -> Result<Self, ImportError> {
         let ports = ComponentPorts::of(plan, c);
-        let refs = |ports: &[(String, ValueType)]| {
-            ports
-                .iter()
-                .map(|(name, value_type)| fmu.refs(*value_type, &[name.as_str()]))
-                .collect::<Result<Vec<_>, _>>()
-        };
+        let names = |ports: Vec<(String, ValueType)>| ports.into_iter().map(|(name, _)| name);
+        let inputs = names(ports.inputs)
+            .map(|name| MixedRefs::new(fmu, &[name]))
+            .collect::<Result<_, _>>()?;
+        let outputs: Vec<String> = names(ports.outputs).collect();
         let component = &plan.components[c];
         let mut slave = Self {
-            inputs: refs(&ports.inputs)?,
-            outputs: refs(&ports.outputs)?,
+            inputs,
+            outputs: MixedRefs::new(fmu, &outputs)?,
             instance: fmu.instantiate(&component.name, false)?,
             parameters: component.parameters.clone(),
             start,
@@ -128,16 +128,9 @@ impl Slave for ComponentSlave {
             )
             .into());
         }
-        for (refs, &v) in self.inputs.iter().zip(u) {
-            if is_unset(v) {
-                continue;
-            }
-            match refs.value_type() {
-                ValueType::Real => self.instance.set_reals(refs, &[v])?,
-                // Whole numbers of 32 bits: they were read from an Integer output.
-                ValueType::Integer => self.instance.set_integers(refs, &[v as i32])?,
-                ValueType::Boolean => self.instance.set_booleans(refs, &[v != 0.0])?,
-                ValueType::String => unreachable!("String ports are refused"),
+        for (refs, &v) in self.inputs.iter_mut().zip(u) {
+            if !is_unset(v) {
+                refs.set(&mut self.instance, &[v])?;
             }
         }
         Ok(())
@@ -147,29 +140,8 @@ impl Slave for ComponentSlave {
         Ok(self.instance.do_step(t, h, true)?)
     }
 
-    /// Reads each output, one variable per call.
     fn get_outputs(&mut self, y: &mut [f64]) -> Result<(), SlaveError> {
-        for (refs, slot) in self.outputs.iter().zip(y.iter_mut()) {
-            *slot = match refs.value_type() {
-                ValueType::Real => {
-                    let mut v = [f64::NAN];
-                    self.instance.get_reals(refs, &mut v)?;
-                    v[0]
-                }
-                ValueType::Integer => {
-                    let mut v = [0];
-                    self.instance.get_integers(refs, &mut v)?;
-                    f64::from(v[0])
-                }
-                ValueType::Boolean => {
-                    let mut v = [false];
-                    self.instance.get_booleans(refs, &mut v)?;
-                    f64::from(u8::from(v[0]))
-                }
-                ValueType::String => unreachable!("String outputs are not read"),
-            };
-        }
-        Ok(())
+        Ok(self.outputs.get(&mut self.instance, y)?)
     }
 
     /// `fmi2Reset`, then the parameters and initialization again.

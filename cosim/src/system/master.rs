@@ -300,8 +300,9 @@ impl SystemSlave {
 }
 
 /// Values pass between components as numbers: a String connection between components is
-/// refused, naming it.
-fn check_numeric_links(plan: &SystemPlan) -> Result<(), SystemError> {
+/// refused, naming it (before any component is set up: [`SystemSetup`](super::SystemSetup)
+/// and [`SystemSlave::new`] check it first, and a component's slave refuses String ports).
+pub(super) fn check_numeric_links(plan: &SystemPlan) -> Result<(), SystemError> {
     match plan
         .links
         .iter()

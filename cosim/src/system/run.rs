@@ -10,7 +10,7 @@ use result_files::ColumnKind;
 use ssp::Ssp;
 
 use super::error::SystemError;
-use super::master::SystemSlave;
+use super::master::{check_numeric_links, SystemSlave};
 use ssp::plan::{Algorithm, PlanOptions, SystemPlan};
 
 /// The settings of [`run`]; `None` takes the default.
@@ -79,7 +79,8 @@ pub struct SystemSetup {
 }
 
 impl SystemSetup {
-    /// Plans `ssp` (all checks of [`SystemPlan::new`]) with the model descriptions of its
+    /// Plans `ssp` (all checks of [`SystemPlan::new`], and no String connection between
+    /// components) with the model descriptions of its
     /// components' FMUs (one per component, in order) and the settings of `options`.
     pub fn new(
         ssp: &Ssp,
@@ -122,6 +123,7 @@ impl SystemSetup {
                     .unwrap_or_default(),
             },
         )?;
+        check_numeric_links(&plan)?;
         let mut warnings = ssp.warnings.clone();
         warnings.extend(plan.warnings.iter().cloned());
         for o in 0..plan.outputs.len() {
