@@ -9,13 +9,12 @@ use super::unpacked::UnpackedDir;
 use model_description::{CoSimulation, Finding, ModelDescription, ScalarVariable};
 
 use super::archive::{self, ArchiveLimits};
+use super::described::Described;
 use super::elf::{read_library, LibraryImage};
 use super::error::{ImportError, Result};
 use super::instance::{Instance, InstanceOptions};
 use super::library::{Library, PLATFORM};
-use super::variables::{
-    self, check_type, Assignment, Value, ValueType, VariableIndex, VariableRefs,
-};
+use super::variables::{Assignment, Value, ValueType, VariableRefs};
 
 /// An opened FMI 2.0 Co-Simulation FMU.
 ///
@@ -31,8 +30,7 @@ pub struct Fmu {
 /// before the directory holding it is removed.
 pub(crate) struct Shared {
     pub(crate) library: Library,
-    pub(crate) description: ModelDescription,
-    pub(crate) index: VariableIndex,
+    pub(crate) described: Described,
     pub(crate) path: PathBuf,
     pub(crate) co_simulation: CoSimulation,
     pub(crate) resource_uri: String,
@@ -77,8 +75,7 @@ impl Fmu {
         Ok(Self {
             shared: Arc::new(Shared {
                 library,
-                index: VariableIndex::new(&description),
-                description,
+                described: Described::new(description),
                 findings,
                 co_simulation,
                 instances: AtomicUsize::new(0),
@@ -91,7 +88,7 @@ impl Fmu {
 
     /// The parsed and validated model description.
     pub fn model_description(&self) -> &ModelDescription {
-        &self.shared.description
+        &self.shared.described.description
     }
 
     /// What validation found in the model description that did not refuse the FMU (broken
@@ -121,83 +118,53 @@ impl Fmu {
         &self.shared.resource_uri
     }
 
-    /// The variable with this name, or an error naming it.
-    pub fn variable(&self, name: &str) -> Result<&ScalarVariable> {
-        let position = self.shared.index.position(&self.shared.description, name)?;
-        Ok(&self.shared.description.model_variables[position])
+    /// The model description with its variables indexed: every lookup and check of a
+    /// variable, name or `NAME=VALUE` assignment, without this FMU's library.
+    pub fn described(&self) -> &Described {
+        &self.shared.described
     }
 
-    /// The variable of base type `value_type` (enumerations are Integer) with this value
-    /// reference.
+    /// The variable with this name, or an error naming it ([`Described::variable`]).
+    pub fn variable(&self, name: &str) -> Result<&ScalarVariable> {
+        self.shared.described.variable(name)
+    }
+
+    /// The variable of base type `value_type` with this value reference
+    /// ([`Described::variable_by_value_reference`]).
     pub fn variable_by_value_reference(
         &self,
         value_type: ValueType,
         value_reference: u32,
     ) -> Result<&ScalarVariable> {
-        let position = self.shared.index.position_of_reference(
-            &self.shared.description,
-            value_type,
-            value_reference,
-        )?;
-        Ok(&self.shared.description.model_variables[position])
+        self.shared
+            .described
+            .variable_by_value_reference(value_type, value_reference)
     }
 
-    /// Resolves variable names of base type `value_type` into [`VariableRefs`] for
-    /// allocation-free get/set in the simulation loop. Errors name unknown variables and
-    /// variables of another type.
+    /// [`VariableRefs`] of these names ([`Described::refs`]).
     pub fn refs(&self, value_type: ValueType, names: &[&str]) -> Result<VariableRefs> {
-        let shared = &*self.shared;
-        let positions = names
-            .iter()
-            .map(|name| {
-                let position = shared.index.position(&shared.description, name)?;
-                check_type(&shared.description, position, value_type)?;
-                Ok(position)
-            })
-            .collect::<Result<Vec<_>>>()?;
-        Ok(VariableRefs::new(
-            &shared.index,
-            &shared.description,
-            value_type,
-            positions,
-        ))
+        self.shared.described.refs(value_type, names)
     }
 
-    /// Like [`Fmu::refs`], from value references; errors name references that no variable of
-    /// this type has.
+    /// [`VariableRefs`] of these value references ([`Described::refs_by_value_reference`]).
     pub fn refs_by_value_reference(
         &self,
         value_type: ValueType,
         value_references: &[u32],
     ) -> Result<VariableRefs> {
-        let shared = &*self.shared;
-        let positions = value_references
-            .iter()
-            .map(|&vr| {
-                shared
-                    .index
-                    .position_of_reference(&shared.description, value_type, vr)
-            })
-            .collect::<Result<Vec<_>>>()?;
-        Ok(VariableRefs::new(
-            &shared.index,
-            &shared.description,
-            value_type,
-            positions,
-        ))
+        self.shared
+            .described
+            .refs_by_value_reference(value_type, value_references)
     }
 
-    /// Parses a `NAME=VALUE` assignment of a parameter or input, as given on a command line:
-    /// the value is checked against the variable's type and min/max, and enumeration items are
-    /// accepted by name or value. Errors name unknown parameters (listing the known ones),
-    /// unknown enumeration items (listing the items) and malformed values.
+    /// Parses a `NAME=VALUE` assignment ([`Described::parse_assignment`]).
     pub fn parse_assignment(&self, text: &str) -> Result<Assignment> {
-        variables::parse_assignment(&self.shared.description, &self.shared.index, text)
+        self.shared.described.parse_assignment(text)
     }
 
-    /// Parses `text` as a value of the named variable (see [`Fmu::parse_assignment`]).
+    /// Parses `text` as a value of the named variable ([`Described::parse_value`]).
     pub fn parse_value(&self, name: &str, text: &str) -> Result<Value> {
-        variables::parse_value(&self.shared.description, self.variable(name)?, text)
+        self.shared.described.parse_value(name, text)
     }
 
     /// Instantiates the FMU as a Co-Simulation slave named `name`, with debug logging on or off
@@ -222,7 +189,7 @@ impl std::fmt::Debug for Fmu {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Fmu")
             .field("path", &self.shared.path)
-            .field("model", &self.shared.description.model_name)
+            .field("model", &self.shared.described.description.model_name)
             .field("unpacked_dir", &self.shared.dir.path())
             .finish()
     }

@@ -36,6 +36,7 @@
 //!   [`Instance`] are dropped.
 
 mod archive;
+mod described;
 mod elf;
 mod error;
 mod fmu;
@@ -55,6 +56,7 @@ pub use archive::{
     entry_names as archive_entry_names, relative_path as archive_entry_path,
     unpack as unpack_archive,
 };
+pub use described::Described;
 pub use elf::{read_library, LibraryImage};
 pub use error::{ImportError, Result};
 pub use fmu::{inspect, Fmu, Inspection, OpenOptions};

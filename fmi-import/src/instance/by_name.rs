@@ -34,7 +34,7 @@ impl Instance {
     /// one of its items' values.
     pub fn set_integer(&mut self, name: &str, value: i32) -> Result<()> {
         let refs = self.single(name, ValueType::Integer)?;
-        let variable = &self.shared.description.model_variables[refs.positions[0]];
+        let variable = &self.shared.described.description.model_variables[refs.positions[0]];
         if let VariableType::Enumeration(_) = variable.ty {
             // Reuse the assignment parser's item check (it names the items).
             self.fmu().parse_value(name, &value.to_string())?;

@@ -13,7 +13,7 @@ impl Instance {
             Ok(())
         } else {
             Err(ImportError::NotSupported {
-                model: self.shared.description.model_name.clone(),
+                model: self.shared.described.description.model_name.clone(),
                 capability,
             })
         }

@@ -163,7 +163,7 @@ unsafe impl Send for Instance {}
 
 impl Instance {
     pub(crate) fn new(shared: Arc<Shared>, name: &str, options: InstanceOptions) -> Result<Self> {
-        let model = shared.description.model_name.clone();
+        let model = shared.described.description.model_name.clone();
         let live = shared.instances.fetch_add(1, Ordering::AcqRel);
         let guard = InstanceCount(Arc::clone(&shared));
         if live > 0
@@ -184,7 +184,7 @@ impl Instance {
             })
         };
         let c_name = to_c(name, "instance name")?;
-        let c_guid = to_c(&shared.description.guid, "GUID")?;
+        let c_guid = to_c(&shared.described.description.guid, "GUID")?;
         let c_resources = to_c(&shared.resource_uri, "resource location")?;
         let log = LogContext::register(name, options.log_hook);
         let callbacks = Box::new(fmi2::fmi2CallbackFunctions {
@@ -252,7 +252,7 @@ impl Instance {
 
     /// The FMU's model description.
     pub fn model_description(&self) -> &ModelDescription {
-        &self.shared.description
+        &self.shared.described.description
     }
 
     /// The last messages the FMU logged for this instance (at most
@@ -341,7 +341,7 @@ impl std::fmt::Debug for Instance {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Instance")
             .field("name", &self.name)
-            .field("model", &self.shared.description.model_name)
+            .field("model", &self.shared.described.description.model_name)
             .field("state", &self.state)
             .finish()
     }

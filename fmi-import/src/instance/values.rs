@@ -11,7 +11,7 @@ impl Instance {
         values: usize,
     ) -> Result<()> {
         if let (true, Some(&position)) = (refs.value_type != requested, refs.positions.first()) {
-            let variable = &self.shared.description.model_variables[position];
+            let variable = &self.shared.described.description.model_variables[position];
             return Err(ImportError::TypeMismatch {
                 variable: variable.name.clone(),
                 actual: variable.kind(),
@@ -52,7 +52,11 @@ impl Instance {
         self.check_refs(function, refs, requested, values)?;
         let phase = self.set_phase(function)?;
         match refs.first_unsettable(phase) {
-            Some(position) => Err(not_settable(&self.shared.description, position, phase)),
+            Some(position) => Err(not_settable(
+                &self.shared.described.description,
+                position,
+                phase,
+            )),
             None => Ok(()),
         }
     }
@@ -159,7 +163,7 @@ impl Instance {
             .zip(&refs.positions)
             .map(|(value, &position)| {
                 CString::new(*value).map_err(|_| ImportError::InvalidValue {
-                    variable: self.shared.description.model_variables[position]
+                    variable: self.shared.described.description.model_variables[position]
                         .name
                         .clone(),
                     value: (*value).to_owned(),
