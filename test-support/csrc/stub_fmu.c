@@ -13,7 +13,8 @@
  * Every exported function can be left out with -DOMIT_<name> (for the missing-symbol tests),
  * and -DSTUB_VERSION='"x"' changes what fmi2GetVersion returns.
  * -DSTUB_CONSTRUCTOR_FILE='"/path"' adds a library constructor that writes that file (to show
- * that a tool which must not run the FMU's code does not load the library).
+ * that a tool which must not run the FMU's code does not load the library), and
+ * -DSTUB_CONSTRUCTOR_CRASH one that raises SIGSEGV (in whatever process loads the library).
  * Misbehaviour after a sound start: -DSTUB_X_OUTPUT='expr' makes fmi2GetReal report expr
  * (of s and x) as x, -DSTUB_GETREAL_NO_WRITE makes it return fmi2OK without writing,
  * -DSTUB_TERMINATE_ERROR makes fmi2Terminate fail, -DSTUB_EXIT_IN_DOSTEP=T calls exit(0) in
@@ -32,6 +33,7 @@
  * Euler per communication step. The enumeration `mode` doubles as its `friction_model`.
  */
 #include <limits.h>
+#include <signal.h>
 #include <stdlib.h>
 #include <stddef.h>
 #include <stdio.h>
@@ -108,6 +110,15 @@ static void initial_data(StubData *d) {
     d->mode = 1;
     strcpy(d->label, "stub");
 }
+
+#ifdef STUB_CONSTRUCTOR_CRASH
+__attribute__((constructor)) static void stub_constructor_crash(void) {
+    /* The default action, whatever handler the loading process installed (Rust's returns
+     * from a SIGSEGV that is not a stack overflow). */
+    signal(SIGSEGV, SIG_DFL);
+    raise(SIGSEGV);
+}
+#endif
 
 #ifdef STUB_CONSTRUCTOR_FILE
 __attribute__((constructor)) static void stub_constructor(void) {

@@ -475,7 +475,11 @@ fn plant_experiment(
         Some(fmu) => {
             let mut slave = arm_slave(fmu, "plant", &*trajectory, config)?;
             let drift = args.drift.build(&mut slave, fmu)?;
-            (Box::new(slave), run_records(fmu, config)?, drift)
+            (
+                Box::new(slave),
+                run_records(fmu.described(), config)?,
+                drift,
+            )
         }
         None => {
             anyhow::ensure!(

@@ -32,10 +32,11 @@ pub struct IsolateArgs {
     /// (simulate and run: in `--out`'s `.partial` file; ilc: the completed trials in
     /// summary.csv and the memory; sweep: the other sets, the failing set's reason in
     /// sweep.csv). For `cosim run` each component has a process of its own, and an error
-    /// also names the component; for `cosim sweep` each set's plant; for `cosim ilc` the
-    /// plant instance the trials run through, and for a law that learns from a model
-    /// (norm-optimal) the model instances of its sensitivity too, in a child process of
-    /// their own.
+    /// also names the component; for `cosim ilc` the plant instance the trials run through;
+    /// for `cosim sweep` each set's plant, and the sweep's process loads no FMU library at
+    /// all. With a law that learns from a model (norm-optimal), the model instances of its
+    /// sensitivity (of `cosim ilc`, of each set of `cosim sweep`) run in a child process of
+    /// their own too.
     #[arg(long)]
     pub(super) isolate: bool,
     /// With --isolate: an FMI call (the set-up of the instance counting as one), or one
@@ -183,7 +184,7 @@ fn ilc_worker(args: &IlcArgs) -> anyhow::Result<(cosim::master::FmuSlave, Vec<(S
     let config = args.plant_config()?;
     let fmu = fmi_import::Fmu::open(&args.fmu)
         .with_context(|| format!("cannot open FMU {}", args.fmu.display()))?;
-    let records = run_records(&fmu, &config)?;
+    let records = run_records(fmu.described(), &config)?;
     let slave = arm_slave(&fmu, "plant", &*trajectory as &dyn Trajectory, &config)
         .with_context(|| format!("cannot set up the ILC experiment on {}", args.fmu.display()))?;
     Ok((slave, records))

@@ -1,8 +1,10 @@
-//! `cosim ilc --isolate` with a law that learns from a model (norm-optimal ILC): the model
-//! instances of the sensitivity (finite differences through FMU state save and restore,
-//! [`cosim::master::sensitivity`]) live in a child process of their own, this program run
-//! as `cosim __model-worker ilc ARGS` (the run's arguments, parsed again). The worker sets
-//! the model up as the run does in process ([`IlcArgs::sensitivity_model`]) and answers each
+//! `cosim ilc --isolate` and `cosim sweep --isolate` with a law that learns from a model
+//! (norm-optimal ILC): the model instances of the sensitivity (finite differences through
+//! FMU state save and restore, [`cosim::master::sensitivity`]) live in a child process of
+//! their own, this program run as `cosim __model-worker ilc ARGS` (the run's arguments,
+//! parsed again) or, for each set of a sweep, `cosim __model-worker sweep ARGS --set INDEX`
+//! (the sweep's arguments, planned again). The worker sets the model up as the run does in
+//! process ([`IlcArgs::sensitivity_model`], [`cosim::sweep::set_model`]) and answers each
 //! linearisation through [`slave_host::isolate::IsolatedService`]: the master sends the
 //! feedforward (n joints × (N + 1) f64), the worker returns G (nN × nN f64, column-major)
 //! and the time it took; the master checks the length before it reads G and builds the
@@ -10,14 +12,18 @@
 //! bit for bit. `--call-timeout` applies to each linearisation.
 
 use super::ilc::IlcArgs;
+use super::sweep::SweepArgs;
 use anyhow::Context;
-use clap::Subcommand;
+use clap::{Args, Subcommand};
 use controller::Sensitivity;
-use cosim::master::{Linearisation, Linearise, MasterError};
+use cosim::master::{Laws, Linearisation, Linearise, MasterError, SensitivityModel};
+use cosim::sweep::set_model;
+use fmi_import::Fmu;
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
-use slave_host::isolate::{IsolatedService, ServiceChannel};
+use slave_host::isolate::{IsolatedService, Isolation, ServiceChannel};
 use std::ffi::OsString;
+use std::path::Path;
 use std::time::Instant;
 
 /// The name of the hidden subcommand of the model's worker.
@@ -34,6 +40,18 @@ const SET_UP: &str = "the set-up of the model (opening the FMU, checking its par
 pub enum ModelWorkerCommand {
     /// The model of `cosim ilc ARGS`'s law.
     Ilc(Box<IlcArgs>),
+    /// The model of the law of one set of `cosim sweep ARGS --isolate`.
+    Sweep(Box<SweepModelArgs>),
+}
+
+/// `cosim __model-worker sweep ARGS --set INDEX`.
+#[derive(Debug, Args)]
+pub struct SweepModelArgs {
+    #[command(flatten)]
+    sweep: SweepArgs,
+    /// The set whose model this worker serves.
+    #[arg(long = "set", value_name = "INDEX")]
+    set: u64,
 }
 
 /// What the model's worker tells the master.
@@ -59,6 +77,22 @@ pub(super) fn spawn(args: &IlcArgs) -> anyhow::Result<(IsolatedModel, Vec<(Strin
     let (service, greeting): (_, ModelGreeting) =
         IsolatedService::spawn(&isolation, &worker_args, fmu, SET_UP)?;
     Ok((IsolatedModel { service }, greeting.records))
+}
+
+/// Starts the model's worker of set `set` of this process's `cosim sweep`, whose plant (and
+/// model) FMU is `fmu`.
+pub(super) fn spawn_sweep_model(
+    isolation: &Isolation,
+    fmu: &Path,
+    set: u64,
+) -> anyhow::Result<IsolatedModel> {
+    let worker_args: Vec<OsString> = std::iter::once(OsString::from(MODEL_WORKER_COMMAND))
+        .chain(std::env::args_os().skip(1))
+        .chain(["--set".into(), set.to_string().into()])
+        .collect();
+    let (service, _): (_, ModelGreeting) =
+        IsolatedService::spawn(isolation, &worker_args, fmu, SET_UP)?;
+    Ok(IsolatedModel { service })
 }
 
 impl Linearise for IsolatedModel {
@@ -96,14 +130,17 @@ impl AsRef<[f64]> for Matrix {
     }
 }
 
-/// `cosim __model-worker COMMAND ARGS`: sets the model up as COMMAND does in process, greets
-/// the master and answers its linearisations until it closes the pipe. A failed set-up is
-/// reported to the master, which reports it as its own error.
-pub fn worker(command: &ModelWorkerCommand) -> anyhow::Result<()> {
+/// `cosim __model-worker COMMAND ARGS`: sets the model up as COMMAND does in process (a
+/// sweep's law looked up in `laws`), greets the master and answers its linearisations until
+/// it closes the pipe. A failed set-up is reported to the master, which reports it as its
+/// own error.
+pub fn worker(command: &ModelWorkerCommand, laws: &Laws) -> anyhow::Result<()> {
     let channel = ServiceChannel::take_stdio().context("the model worker's pipes")?;
-    let ModelWorkerCommand::Ilc(args) = command;
-    let trajectory = super::ilc::trajectory(args.trajectory.as_deref());
-    let model = trajectory.and_then(|t| args.sensitivity_model(None, t));
+    let model = match command {
+        ModelWorkerCommand::Ilc(args) => super::ilc::trajectory(args.trajectory.as_deref())
+            .and_then(|t| args.sensitivity_model(None, t)),
+        ModelWorkerCommand::Sweep(args) => sweep_set_model(args, laws).map(|m| (m, Vec::new())),
+    };
     let served = match model {
         Ok((model, records)) => {
             let (n, samples) = model.feedforward_shape();
@@ -126,6 +163,16 @@ pub fn worker(command: &ModelWorkerCommand) -> anyhow::Result<()> {
         Err(e) => channel.refuse(&super::report(&e)),
     };
     Ok(served?)
+}
+
+/// The model of set `--set` of the sweep: the sweep planned again from its arguments on
+/// the FMU this worker opens, and the set's model built as in process ([`set_model`]).
+fn sweep_set_model(args: &SweepModelArgs, laws: &Laws) -> anyhow::Result<SensitivityModel> {
+    let path = &args.sweep.fmu;
+    let fmu = Fmu::open(path).with_context(|| format!("cannot open FMU {}", path.display()))?;
+    let plan = super::sweep::plan(&args.sweep, fmu.described(), laws)?;
+    let config = plan.set_config(args.set).map_err(anyhow::Error::msg)?;
+    Ok(set_model(&fmu, &config)?)
 }
 
 #[cfg(test)]

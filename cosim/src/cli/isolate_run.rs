@@ -17,12 +17,12 @@ use super::run::RunArgs;
 use anyhow::Context;
 use clap::Args;
 use controller::IlcSettings;
-use cosim::master::{ArmIlcConfig, EndingSlave, FmuSlave, Friction, Restart};
-use cosim::sweep::set_plant;
+use cosim::master::{ArmIlcConfig, EndingSlave, FmuSlave, Friction, Linearise, Restart};
+use cosim::sweep::{set_name, set_plant, SetHost};
 use cosim::system::{ComponentSlave, RunOptions, SystemSetup, SystemSlave};
 use fmi_import::{inspect, Fmu, OpenOptions};
 use model_description::ModelDescription;
-use slave_host::isolate::IsolatedSlave;
+use slave_host::isolate::{IsolatedSlave, Isolation};
 use ssp::Ssp;
 use std::collections::HashMap;
 use std::ffi::OsString;
@@ -161,22 +161,34 @@ pub(super) fn sweep_plant_worker(args: &SweepPlantArgs) -> anyhow::Result<FmuSla
     Ok(set_plant(&fmu, &args.name, &config)?)
 }
 
-/// The [`cosim::sweep::PlantHost`] of `cosim sweep --isolate`: each set's plant in a worker
-/// started with `isolation` (`cosim __fmu-worker sweep-plant`, given the set's instance name,
-/// friction model, step, restart and plant parameters).
-pub(super) fn sweep_plants(
-    isolation: &IsolateArgs,
+/// The [`SetHost`] of `cosim sweep --isolate`: each set's plant in a worker of its own
+/// (`cosim __fmu-worker sweep-plant`, given the set's instance name, friction model, step,
+/// restart and plant parameters), and the model of a model-based law in another
+/// (`cosim __model-worker sweep ARGS --set INDEX`, [`super::isolate_model`]).
+pub(super) struct IsolatedSets {
+    isolation: Isolation,
     fmu: PathBuf,
-) -> anyhow::Result<impl Fn(&str, &ArmIlcConfig) -> anyhow::Result<Box<dyn EndingSlave>> + Sync> {
-    let isolation = isolation.isolation()?;
-    Ok(move |name: &str, config: &ArmIlcConfig| {
+}
+
+impl IsolatedSets {
+    /// The host of the sets of a sweep of the plant FMU `fmu`, isolated as `isolation` says.
+    pub(super) fn new(isolation: &IsolateArgs, fmu: &Path) -> anyhow::Result<Self> {
+        Ok(Self {
+            isolation: isolation.isolation()?,
+            fmu: fmu.to_owned(),
+        })
+    }
+}
+
+impl SetHost for IsolatedSets {
+    fn plant(&self, index: u64, config: &ArmIlcConfig) -> anyhow::Result<Box<dyn EndingSlave>> {
         let mut args: Vec<OsString> = [WORKER_COMMAND, "sweep-plant", "--fmu"]
             .into_iter()
             .map(OsString::from)
             .collect();
-        args.push(fmu.clone().into());
+        args.push(self.fmu.clone().into());
         for (option, value) in [
-            ("--name", name.to_owned()),
+            ("--name", set_name(index)),
             ("--friction", config.friction.name()),
             ("--step", format!("{:?}", config.step)),
             ("--restart", config.restart.name().to_owned()),
@@ -186,7 +198,13 @@ pub(super) fn sweep_plants(
         for parameter in &config.parameters {
             args.extend([OsString::from("--param"), parameter.into()]);
         }
-        let (slave, ()): (IsolatedSlave, ()) = IsolatedSlave::spawn(&isolation, &args, &fmu)?;
-        Ok(Box::new(slave) as Box<dyn EndingSlave>)
-    })
+        let (slave, ()): (IsolatedSlave, ()) =
+            IsolatedSlave::spawn(&self.isolation, &args, &self.fmu)?;
+        Ok(Box::new(slave))
+    }
+
+    fn model(&self, index: u64, _config: &ArmIlcConfig) -> anyhow::Result<Box<dyn Linearise>> {
+        let model = super::isolate_model::spawn_sweep_model(&self.isolation, &self.fmu, index)?;
+        Ok(Box::new(model))
+    }
 }

@@ -56,7 +56,8 @@ enum Command {
     /// The child process of `--isolate` (simulate, ilc, run, sweep; internal).
     #[command(name = "__fmu-worker", hide = true, subcommand)]
     FmuWorker(isolate::WorkerCommand),
-    /// The child process of the model of `ilc --isolate` with a model-based law (internal).
+    /// The child process of the model of `ilc --isolate` and `sweep --isolate` with a
+    /// model-based law (internal).
     #[command(name = "__model-worker", hide = true, subcommand)]
     ModelWorker(isolate_model::ModelWorkerCommand),
 }
@@ -88,7 +89,7 @@ pub fn run(cli: Cli, laws: &Laws) -> anyhow::Result<Outcome> {
         Command::SweepMerge(args) => sweep::merge(&args).map(|()| Outcome::Done),
         Command::Run(args) => run::run(&args).map(|()| Outcome::Done),
         Command::FmuWorker(args) => isolate::worker(&args).map(|()| Outcome::Done),
-        Command::ModelWorker(args) => isolate_model::worker(&args).map(|()| Outcome::Done),
+        Command::ModelWorker(args) => isolate_model::worker(&args, laws).map(|()| Outcome::Done),
     }
 }
 

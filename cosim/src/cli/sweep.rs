@@ -6,8 +6,8 @@ use super::values::{at_least_one, law_param, positive};
 use anyhow::Context;
 use clap::Args;
 use cosim::master::{Friction, Laws};
-use cosim::sweep::{in_process, run_sweep_on, worker_count, SweepPlan, SweepRun};
-use fmi_import::Fmu;
+use cosim::sweep::{run_sweep_on, worker_count, InProcess, SweepPlan, SweepRun};
+use fmi_import::{inspect, Described, Fmu, OpenOptions};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use param_sweep::{
     merge_shards, prepare_results_dir, write_results, Design, Manifest, ParamSpec, Shard, SweepRow,
@@ -22,7 +22,7 @@ use std::time::Instant;
 pub struct SweepArgs {
     /// The plant FMU (TwoLinkArm contract: inputs tau1, tau2; outputs q1, q2, dq1, dq2).
     #[arg(long, value_name = "FMU", default_value = "target/fmu/TwoLinkArm.fmu")]
-    fmu: PathBuf,
+    pub(super) fmu: PathBuf,
     /// Friction model of the plant.
     #[arg(long, value_name = "MODEL", default_value = "stribeck",
           value_parser = |s: &str| s.parse::<Friction>())]
@@ -108,11 +108,22 @@ fn progress(sets: u64) -> ProgressBar {
     bar
 }
 
-/// Runs `cosim sweep` with the law `--law` from `laws`.
-pub fn run(args: &SweepArgs, laws: &Laws) -> anyhow::Result<()> {
-    let started = Instant::now();
-    let fmu =
-        Fmu::open(&args.fmu).with_context(|| format!("cannot open FMU {}", args.fmu.display()))?;
+/// The plant FMU's model description, read without loading its library (`--isolate`: no FMU
+/// code runs in the sweep's process), after checking that the library is one this machine
+/// can load, so that a truncated or foreign library is refused before any worker starts.
+fn inspected_plant(path: &Path) -> anyhow::Result<Described> {
+    let inspection = inspect(path, &OpenOptions::default())
+        .with_context(|| format!("cannot open FMU {}", path.display()))?;
+    inspection
+        .library
+        .with_context(|| format!("cannot open FMU {}", path.display()))?;
+    Ok(Described::new(inspection.description))
+}
+
+/// The sweep `args` asks for, resolved against the plant `plant` describes, its law looked
+/// up in `laws`: what the sweep's process runs, and what the model worker of a set of
+/// `cosim sweep --isolate` plans again from the same arguments.
+pub(super) fn plan(args: &SweepArgs, plant: &Described, laws: &Laws) -> anyhow::Result<SweepPlan> {
     let design = match args.samples {
         Some(samples) => Design::MonteCarlo {
             samples,
@@ -128,7 +139,24 @@ pub fn run(args: &SweepArgs, laws: &Laws) -> anyhow::Result<()> {
         step: args.step,
         converged_ratio: args.converged_ratio,
     };
-    let plan = SweepPlan::new(&fmu, &run, &args.params, design, laws)?;
+    Ok(SweepPlan::new(plant, &run, &args.params, design, laws)?)
+}
+
+/// Runs `cosim sweep` with the law `--law` from `laws`.
+pub fn run(args: &SweepArgs, laws: &Laws) -> anyhow::Result<()> {
+    let started = Instant::now();
+    let fmu = match args.isolation.isolate {
+        true => None,
+        false => Some(
+            Fmu::open(&args.fmu)
+                .with_context(|| format!("cannot open FMU {}", args.fmu.display()))?,
+        ),
+    };
+    let plant = match &fmu {
+        Some(fmu) => fmu.described(),
+        None => &inspected_plant(&args.fmu)?,
+    };
+    let plan = plan(args, plant, laws)?;
     prepare_results_dir(&args.out)?;
     let shard = args.shard.unwrap_or(Shard::ALL);
     let jobs = match args.jobs {
@@ -145,12 +173,12 @@ pub fn run(args: &SweepArgs, laws: &Laws) -> anyhow::Result<()> {
     let bar = progress(count);
     let running = Instant::now();
     let done = |_: &_| bar.inc(1);
-    let outcomes = match args.isolation.isolate {
-        true => {
-            let plants = super::isolate_run::sweep_plants(&args.isolation, args.fmu.clone())?;
-            run_sweep_on(&fmu, &plan, laws, shard, jobs, &plants, &done)?
+    let outcomes = match &fmu {
+        Some(fmu) => run_sweep_on(plant, &plan, laws, shard, jobs, &InProcess(fmu), &done)?,
+        None => {
+            let host = super::isolate_run::IsolatedSets::new(&args.isolation, &args.fmu)?;
+            run_sweep_on(plant, &plan, laws, shard, jobs, &host, &done)?
         }
-        false => run_sweep_on(&fmu, &plan, laws, shard, jobs, &in_process(&fmu), &done)?,
     };
     let seconds = running.elapsed().as_secs_f64();
     bar.finish_and_clear();

@@ -13,7 +13,7 @@ use super::fmu_slave::{FmuSlave, Restart, SlaveSetup};
 use super::ilc::IlcExperiment;
 use super::sensitivity::{FiniteDifference, SensitivityModel};
 use controller::{IlcController, IlcSettings, LearningLaw, Trajectory, TrialMemory};
-use fmi_import::{Assignment, Fmu, ImportError, Value};
+use fmi_import::{Assignment, Described, Fmu, ImportError, Value};
 use std::fmt;
 use std::str::FromStr;
 use std::sync::Arc;
@@ -132,25 +132,32 @@ pub fn arm_signals(n: usize) -> (Vec<String>, Vec<String>) {
 
 /// The run settings the memory depends on, as [`IlcSettings::extra`] records them: the
 /// model name, the friction model and each user parameter (as parsed, so `m1=6` and
-/// `m1=6.0` compare equal).
-pub fn run_records(fmu: &Fmu, config: &ArmIlcConfig) -> Result<Vec<(String, String)>, ImportError> {
+/// `m1=6.0` compare equal), read from the plant's model description alone
+/// ([`Fmu::described`], or that of an FMU only inspected).
+pub fn run_records(
+    plant: &Described,
+    config: &ArmIlcConfig,
+) -> Result<Vec<(String, String)>, ImportError> {
     let mut records = vec![
         (
             "model".to_owned(),
-            fmu.model_description().model_name.clone(),
+            plant.model_description().model_name.clone(),
         ),
         ("friction".to_owned(), config.friction.name()),
     ];
     for text in &config.parameters {
-        let a = fmu.parse_assignment(text)?;
+        let a = plant.parse_assignment(text)?;
         records.push((format!("param.{}", a.name), a.value.to_string()));
     }
     Ok(records)
 }
 
 /// The controller settings with the [`run_records`] in [`IlcSettings::extra`].
-pub fn settings_with_run(fmu: &Fmu, config: &ArmIlcConfig) -> Result<IlcSettings, ImportError> {
-    Ok(settings_with_records(config, run_records(fmu, config)?))
+pub fn settings_with_run(
+    plant: &Described,
+    config: &ArmIlcConfig,
+) -> Result<IlcSettings, ImportError> {
+    Ok(settings_with_records(config, run_records(plant, config)?))
 }
 
 /// `config.settings` with `records` (from [`run_records`]) in [`IlcSettings::extra`].
@@ -185,7 +192,7 @@ pub fn arm_experiment_with_law(
     law: Box<dyn LearningLaw>,
     memory: Option<TrialMemory>,
 ) -> Result<IlcExperiment<FmuSlave>, MasterError> {
-    let records = run_records(fmu, config)?;
+    let records = run_records(fmu.described(), config)?;
     let controller = arm_controller(trajectory.clone(), config, records, law, memory)?;
     let slave = arm_slave(fmu, name, &*trajectory, config)?;
     IlcExperiment::new(slave, controller)

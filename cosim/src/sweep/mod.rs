@@ -22,14 +22,18 @@
 //! `jobs` threads, but never more than the sets to run ([`worker_count`]): `--jobs 64` on a
 //! 2-set sweep starts 2. Sets are independent computations, so the results do not depend on
 //! `jobs` or on the order in which workers pick sets; rows are ordered by set index.
-//! [`run_sweep_on`] takes the plants from a [`PlantHost`] instead: `cosim sweep --isolate`
-//! puts each set's plant ([`set_plant`]) in a worker process, so that a crash or a hang of
-//! the FMU fails that set alone; the results are the same bit for bit.
+//! [`run_sweep_on`] takes the instances from a [`SetHost`] instead: `cosim sweep --isolate`
+//! puts each set's plant ([`set_plant`]) and, for norm-optimal ILC, its model
+//! ([`set_model`]) in worker processes of their own, so that a crash or a hang of the FMU
+//! fails that set alone; the results are the same bit for bit. A [`SweepPlan`] needs only
+//! the plant's model description ([`fmi_import::Described`]), so an isolated sweep's
+//! process loads no FMU library at all.
 
 mod run;
 mod target;
 
 pub use run::{
-    in_process, run_sweep, run_sweep_on, set_plant, worker_count, PlantHost, SweepPlan, SweepRun,
+    run_sweep, run_sweep_on, set_model, set_name, set_plant, worker_count, InProcess, SetHost,
+    SweepPlan, SweepRun,
 };
 pub use target::{Gain, Target};

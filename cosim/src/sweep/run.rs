@@ -4,11 +4,11 @@ use super::target::Target;
 use crate::master::{
     arm_controller, arm_sensitivity_model, arm_slave, law_params, run_records, set_law_param,
     ArmIlcConfig, EndingSlave, FiniteDifference, FmuSlave, Friction, IlcExperiment, LawSpec, Laws,
-    MasterError, Restart,
+    Linearise, MasterError, Restart, SensitivityModel,
 };
 use anyhow::Context;
 use controller::{grid_steps, IlcSettings, PaperTrajectory, Trajectory};
-use fmi_import::Fmu;
+use fmi_import::{Described, Fmu};
 use param_sweep::SetOutcome;
 use param_sweep::Shard;
 use param_sweep::SweepSpec;
@@ -38,11 +38,24 @@ pub struct SweepRun {
     pub converged_ratio: f64,
 }
 
-/// Where the plant instance of a set lives: called with the set's instance name
-/// (`set<index>`) and its experiment, it returns the initialized plant ([`set_plant`]), in
-/// this process ([`in_process`]) or, for `cosim sweep --isolate`, in a worker process.
-pub type PlantHost<'a> =
-    dyn Fn(&str, &ArmIlcConfig) -> anyhow::Result<Box<dyn EndingSlave>> + Sync + 'a;
+/// Where the FMU code of a set runs: its plant instance and, for a law that learns from a
+/// model (norm-optimal ILC), the model instances of its sensitivity. [`InProcess`] makes
+/// them in this process; `cosim sweep --isolate` in worker processes, so that a crash or a
+/// hang of the FMU fails that set alone and no FMU code runs in the sweep's process.
+pub trait SetHost: Sync {
+    /// The initialized plant of set `index` ([`set_plant`], instance [`set_name`]) for the
+    /// set's experiment `config`.
+    fn plant(&self, index: u64, config: &ArmIlcConfig) -> anyhow::Result<Box<dyn EndingSlave>>;
+
+    /// The model the law of set `index` learns from ([`set_model`]) for the set's
+    /// experiment `config`.
+    fn model(&self, index: u64, config: &ArmIlcConfig) -> anyhow::Result<Box<dyn Linearise>>;
+}
+
+/// The instance name of set `index`'s plant: `set<index>`.
+pub fn set_name(index: u64) -> String {
+    format!("set{index}")
+}
 
 /// The plant of a set: `fmu` instantiated as `name` and set up for `config` on the sweep's
 /// trajectory (the paper's), as [`arm_slave`] sets up a plant; also what the worker of
@@ -51,15 +64,34 @@ pub fn set_plant(fmu: &Fmu, name: &str, config: &ArmIlcConfig) -> Result<FmuSlav
     arm_slave(fmu, name, &PaperTrajectory::new(), config)
 }
 
-/// The [`PlantHost`] of plants instantiated from `fmu` in this process ([`set_plant`]).
-pub fn in_process(
-    fmu: &Fmu,
-) -> impl Fn(&str, &ArmIlcConfig) -> anyhow::Result<Box<dyn EndingSlave>> + Sync + '_ {
-    move |name, config| Ok(Box::new(set_plant(fmu, name, config)?) as Box<dyn EndingSlave>)
+/// The model a set's law learns from: `fmu` set up as the set's plant (its swept
+/// parameters too) on the sweep's trajectory, differenced by one pair of instances (the
+/// sets already run in parallel); also what the model worker of `cosim sweep --isolate`
+/// builds.
+pub fn set_model(fmu: &Fmu, config: &ArmIlcConfig) -> Result<SensitivityModel, MasterError> {
+    let method = FiniteDifference {
+        workers: 1,
+        ..FiniteDifference::default()
+    };
+    arm_sensitivity_model(fmu, Arc::new(PaperTrajectory::new()), config, &[], method)
 }
 
-/// A checked sweep: the spec with every parameter resolved against the FMU and the
-/// controller, ready to run any of its sets.
+/// The [`SetHost`] of instances of an FMU opened in this process.
+#[derive(Debug, Clone, Copy)]
+pub struct InProcess<'a>(pub &'a Fmu);
+
+impl SetHost for InProcess<'_> {
+    fn plant(&self, index: u64, config: &ArmIlcConfig) -> anyhow::Result<Box<dyn EndingSlave>> {
+        Ok(Box::new(set_plant(self.0, &set_name(index), config)?))
+    }
+
+    fn model(&self, _index: u64, config: &ArmIlcConfig) -> anyhow::Result<Box<dyn Linearise>> {
+        Ok(Box::new(set_model(self.0, config)?))
+    }
+}
+
+/// A checked sweep: the spec with every parameter resolved against the plant's model
+/// description and the controller, ready to run any of its sets.
 pub struct SweepPlan {
     spec: SweepSpec,
     run: SweepRun,
@@ -69,13 +101,14 @@ pub struct SweepPlan {
 }
 
 impl SweepPlan {
-    /// Resolves `params` for `design` on `fmu` (paper trajectory, paper gains and the law
-    /// of `run`, looked up in `laws`). Errors name the parameter or option: an unknown or
+    /// Resolves `params` for `design` on the plant `plant` describes (paper trajectory,
+    /// paper gains and the law of `run`, looked up in `laws`); the plant's library need not
+    /// be loaded ([`Fmu::described`], or [`fmi_import::inspect`]). Errors name the parameter or option: an unknown or
     /// non-Real parameter, a form that does not fit the design, a parameter given twice, an
     /// empty design, a step that does not divide the trajectory, or a law that `laws` cannot
     /// build with these settings.
     pub fn new(
-        fmu: &Fmu,
+        plant: &Described,
         run: &SweepRun,
         params: &[ParamSpec],
         design: Design,
@@ -104,15 +137,15 @@ impl SweepPlan {
             if params[..i].iter().any(|p| p.name == spec.name) {
                 return Err(spec.error(format!("`{}` is swept twice", spec.name)));
             }
-            let target = Target::resolve(&spec.name, fmu, trajectory.n_joints())
+            let target = Target::resolve(&spec.name, plant, trajectory.n_joints())
                 .map_err(|reason| spec.error(reason))?;
             swept.push(SweptParam::resolve(spec, design, || {
-                target.default_value(fmu, &defaults)
+                target.default_value(plant, &defaults)
             })?);
             targets.push(target);
         }
         let sets = set_count(&swept, design)?;
-        let description = fmu.model_description();
+        let description = plant.model_description();
         let spec = SweepSpec {
             model: description.model_name.clone(),
             guid: description.guid.clone(),
@@ -158,6 +191,17 @@ impl SweepPlan {
         set_values(&self.spec.params, self.spec.design, index)
     }
 
+    /// The experiment of set `index`, or an error when the sweep has no such set.
+    pub fn set_config(&self, index: u64) -> Result<ArmIlcConfig, String> {
+        if index >= self.sets {
+            return Err(format!(
+                "set {index} does not exist (the sweep has sets 0..{})",
+                self.sets
+            ));
+        }
+        Ok(self.config(&self.values(index)))
+    }
+
     /// The experiment of a set with these parameter `values`.
     fn config(&self, values: &[f64]) -> ArmIlcConfig {
         let mut settings = base_settings(&self.run);
@@ -178,18 +222,24 @@ impl SweepPlan {
     /// from `laws`: all trials, or until set-up or a trial fails (recorded in the outcome,
     /// not returned as an error).
     pub fn run_set(&self, fmu: &Fmu, laws: &Laws, index: u64) -> SetOutcome {
-        self.run_set_on(fmu, laws, index, &in_process(fmu))
+        self.run_set_on(fmu.described(), laws, index, &InProcess(fmu))
     }
 
-    /// [`SweepPlan::run_set`] with the plant from `plants` (`fmu` gives the run settings the
-    /// memory records and, for norm-optimal ILC, the model instances, which stay in this
-    /// process). The plant is ended (fmi2Terminate) after the last trial; a failure there
-    /// fails the set, its trials kept.
-    pub fn run_set_on(&self, fmu: &Fmu, laws: &Laws, index: u64, plants: &PlantHost) -> SetOutcome {
+    /// [`SweepPlan::run_set`] with the plant (and a model-based law's model) from `host`;
+    /// `plant` describes the plant FMU, for the run settings the memory records. The plant
+    /// is ended (fmi2Terminate) after the last trial; a failure there fails the set, its
+    /// trials kept.
+    pub fn run_set_on(
+        &self,
+        plant: &Described,
+        laws: &Laws,
+        index: u64,
+        host: &dyn SetHost,
+    ) -> SetOutcome {
         let values = self.values(index);
         let mut error_l1 = Vec::with_capacity(self.spec.trials as usize);
         let failure = self
-            .try_run_set(fmu, laws, index, &values, plants, &mut error_l1)
+            .try_run_set(plant, laws, index, &values, host, &mut error_l1)
             .err()
             .map(|e| format!("{e:#}").replace(['\n', '\r'], " "));
         SetOutcome {
@@ -204,30 +254,21 @@ impl SweepPlan {
     /// error_l1 is not finite fails the set.
     fn try_run_set(
         &self,
-        fmu: &Fmu,
+        plant: &Described,
         laws: &Laws,
         index: u64,
         values: &[f64],
-        plants: &PlantHost,
+        host: &dyn SetHost,
         error_l1: &mut Vec<f64>,
     ) -> anyhow::Result<()> {
         let config = self.config(values);
         let law = build_law(laws, &self.run, &config.settings).map_err(anyhow::Error::msg)?;
-        let name = format!("set{index}");
-        let trajectory = self.trajectory.clone();
         let needs_model = law.needs_sensitivity();
-        let records = run_records(fmu, &config)?;
-        let controller = arm_controller(trajectory.clone(), &config, records, law, None)?;
-        let mut experiment = IlcExperiment::new(plants(&name, &config)?, controller)?;
+        let records = run_records(plant, &config)?;
+        let controller = arm_controller(self.trajectory.clone(), &config, records, law, None)?;
+        let mut experiment = IlcExperiment::new(host.plant(index, &config)?, controller)?;
         if needs_model {
-            // The sets already run in parallel: one worker per set's G, the set's own plant
-            // (with its swept parameters) as the model.
-            let method = FiniteDifference {
-                workers: 1,
-                ..FiniteDifference::default()
-            };
-            let model = arm_sensitivity_model(fmu, trajectory, &config, &[], method)?;
-            experiment = experiment.with_model(model);
+            experiment = experiment.with_model(host.model(index, &config)?);
         }
         // A non-finite error (a diverged plant) ends the set as a failure: the table holds
         // finite numbers only, which is what lets `sweep-merge` refuse an edited `NaN`.
@@ -300,17 +341,26 @@ pub fn run_sweep(
     jobs: usize,
     done: &(dyn Fn(&SetOutcome) + Sync),
 ) -> Result<Vec<SetOutcome>, SweepError> {
-    run_sweep_on(fmu, plan, laws, shard, jobs, &in_process(fmu), done)
+    run_sweep_on(
+        fmu.described(),
+        plan,
+        laws,
+        shard,
+        jobs,
+        &InProcess(fmu),
+        done,
+    )
 }
 
-/// [`run_sweep`] with each set's plant from `plants` ([`SweepPlan::run_set_on`]).
+/// [`run_sweep`] with each set's FMU instances from `host` ([`SweepPlan::run_set_on`]);
+/// `plant` describes the plant FMU.
 pub fn run_sweep_on(
-    fmu: &Fmu,
+    plant: &Described,
     plan: &SweepPlan,
     laws: &Laws,
     shard: Shard,
     jobs: usize,
-    plants: &PlantHost,
+    host: &dyn SetHost,
     done: &(dyn Fn(&SetOutcome) + Sync),
 ) -> Result<Vec<SetOutcome>, SweepError> {
     if jobs == 0 {
@@ -333,7 +383,7 @@ pub fn run_sweep_on(
             .par_iter()
             .with_max_len(1)
             .map(|&i| {
-                let outcome = plan.run_set_on(fmu, laws, i, plants);
+                let outcome = plan.run_set_on(plant, laws, i, host);
                 done(&outcome);
                 outcome
             })

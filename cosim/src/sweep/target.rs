@@ -5,7 +5,7 @@
 use crate::master::arm::arm_signals;
 use crate::master::{law_params, set_law_param, LAW_PARAM_PREFIX};
 use controller::IlcSettings;
-use fmi_import::Fmu;
+use fmi_import::Described;
 use model_description::Causality;
 
 /// The prefix of controller parameters.
@@ -74,10 +74,11 @@ fn known_controller_names() -> String {
 }
 
 impl Target {
-    /// The target of parameter `name` for a controller of `joints` joints on `fmu`; a plant
-    /// name must be a Real parameter of the FMU (causality parameter, or an input the
-    /// controller does not drive). The error says why the name is not usable.
-    pub fn resolve(name: &str, fmu: &Fmu, joints: usize) -> Result<Self, String> {
+    /// The target of parameter `name` for a controller of `joints` joints on the plant
+    /// `plant` describes; a plant name must be a Real parameter of the FMU (causality
+    /// parameter, or an input the controller does not drive). The error says why the name is
+    /// not usable.
+    pub fn resolve(name: &str, plant: &Described, joints: usize) -> Result<Self, String> {
         if let Some(param) = name.strip_prefix(LAW_PARAM_PREFIX) {
             if param.is_empty() {
                 return Err(format!("`{name}` names no law parameter"));
@@ -85,7 +86,7 @@ impl Target {
             return Ok(Self::Law(param.to_owned()));
         }
         let Some(controller) = name.strip_prefix(PREFIX) else {
-            let variable = fmu.variable(name).map_err(|e| e.to_string())?;
+            let variable = plant.variable(name).map_err(|e| e.to_string())?;
             if variable.as_real().is_none() {
                 return Err(format!("`{name}` is not a Real variable"));
             }
@@ -140,9 +141,9 @@ impl Target {
     /// The default value around which a relative range `±P%` is taken: the FMU's start value
     /// or the gain of `settings` (which must be the same for all joints when no joint is
     /// named).
-    pub fn default_value(&self, fmu: &Fmu, settings: &IlcSettings) -> Result<f64, String> {
+    pub fn default_value(&self, plant: &Described, settings: &IlcSettings) -> Result<f64, String> {
         match self {
-            Self::Plant(name) => fmu
+            Self::Plant(name) => plant
                 .variable(name)
                 .ok()
                 .and_then(|v| v.as_real()?.start)

@@ -176,3 +176,161 @@ fn a_set_whose_fmu_hangs_is_ended_by_the_call_timeout() {
     let workers = processes_mentioning(&dir.path().display().to_string());
     assert!(workers.is_empty(), "workers left: {workers:?}");
 }
+
+#[test]
+fn an_isolated_norm_optimal_sweep_equals_the_in_process_sweep() {
+    let Some(fmu) = test_support::two_link_arm(module_path!()) else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    // 5 ms steps: each set's G is 400 × 400, built after trials 1 and 2.
+    let args = [
+        "--law",
+        "norm-optimal",
+        "--step",
+        "0.005",
+        "--param",
+        "m1=5,6",
+        "--trials",
+        "3",
+        "--jobs",
+        "2",
+    ];
+    let in_process = files(dir.path(), "in", &sweep(&fmu, dir.path(), "in", &args));
+    let isolated: Vec<&str> = args
+        .iter()
+        .copied()
+        .chain(["--isolate", "--call-timeout", "30"])
+        .collect();
+    let iso = files(
+        dir.path(),
+        "iso",
+        &sweep(&fmu, dir.path(), "iso", &isolated),
+    );
+    assert_eq!(iso.0, in_process.0, "sweep.csv differs");
+    assert_eq!(iso.1, in_process.1, "sweep.json differs");
+    for row in 0..2 {
+        assert_eq!(cell(&iso.0, row, "failure"), "", "{}", iso.0);
+        // The model's G is used: norm-optimal ILC cuts the error by orders of magnitude in
+        // 3 trials, which the paper's PD law does not come near.
+        let first: f64 = cell(&iso.0, row, "error_l1_trial1").parse().unwrap();
+        let last: f64 = cell(&iso.0, row, "error_l1_final").parse().unwrap();
+        assert!(last < 1e-2 * first, "{}", iso.0);
+    }
+    let left: Vec<_> = std::fs::read_dir(dir.path().join("tmp")).unwrap().collect();
+    assert!(left.is_empty(), "left in TMPDIR: {left:?}");
+}
+
+#[test]
+fn a_set_whose_model_crashes_fails_alone() {
+    // The Stub arm that segfaults in fmi2DoStep past t = 0.1 from the second instance its
+    // process makes, and only with dq2_0 = 0.5: isolated, that is the model instance of set
+    // 1's second linearisation (after trial 2); a plant's worker makes one instance only.
+    let dir = tempfile::tempdir().unwrap();
+    let library = compile_stub(&[
+        "-DSTUB_CRASH_IN_DOSTEP=0.105",
+        "-DSTUB_FROM_INSTANCE=2",
+        "-DSTUB_ONLY_IF_DQ2_0=0.5",
+    ]);
+    let fmu = stub_fmu_with(dir.path(), "Arm.fmu", &stub_arm_description(), &library);
+    let args = [
+        "--law",
+        "norm-optimal",
+        "--friction",
+        "normal",
+        "--step",
+        "0.01",
+        "--trials",
+        "3",
+    ];
+    let both: Vec<&str> = args
+        .iter()
+        .copied()
+        .chain(["--param", "dq2_0=0,0.5", "--jobs", "2"])
+        .collect();
+    // In process the model's crash takes the whole sweep down.
+    let output = sweep(&fmu, dir.path(), "in", &both);
+    assert_eq!(
+        output.status.signal(),
+        Some(11),
+        "cosim died by the FMU's SIGSEGV"
+    );
+    for entry in std::fs::read_dir(dir.path().join("tmp")).unwrap() {
+        std::fs::remove_dir_all(entry.unwrap().path()).unwrap();
+    }
+    let isolated: Vec<&str> = both.iter().copied().chain(["--isolate"]).collect();
+    let (csv, _) = files(
+        dir.path(),
+        "iso",
+        &sweep(&fmu, dir.path(), "iso", &isolated),
+    );
+    let failure = cell(&csv, 1, "failure");
+    assert!(
+        failure.contains("Arm.fmu died in the sensitivity (linearise)")
+            && failure.contains("killed by signal 11 (SIGSEGV)"),
+        "{csv}"
+    );
+    // Set 0 completed, with what the in-process sweep of set 0 alone computes.
+    let alone: Vec<&str> = args.iter().copied().chain(["--param", "dq2_0=0"]).collect();
+    let (reference, _) = files(
+        dir.path(),
+        "alone",
+        &sweep(&fmu, dir.path(), "alone", &alone),
+    );
+    assert_eq!(csv.lines().nth(1), reference.lines().nth(1), "{csv}");
+    let left: Vec<_> = std::fs::read_dir(dir.path().join("tmp")).unwrap().collect();
+    assert!(left.is_empty(), "left in TMPDIR: {left:?}");
+    let workers = processes_mentioning(&dir.path().display().to_string());
+    assert!(workers.is_empty(), "workers left: {workers:?}");
+}
+
+#[test]
+fn an_isolated_sweep_loads_no_fmu_library_in_its_own_process() {
+    // A library whose constructor segfaults: loading it anywhere kills that process.
+    let dir = tempfile::tempdir().unwrap();
+    let library = compile_stub(&["-DSTUB_CONSTRUCTOR_CRASH"]);
+    let fmu = stub_fmu_with(dir.path(), "Arm.fmu", &stub_arm_description(), &library);
+    let args = [
+        "--friction",
+        "normal",
+        "--step",
+        "0.01",
+        "--trials",
+        "2",
+        "--param",
+        "dq2_0=0,0.5",
+    ];
+    let output = sweep(&fmu, dir.path(), "in", &args);
+    assert_eq!(
+        output.status.signal(),
+        Some(11),
+        "in process, cosim dies: {}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    for entry in std::fs::read_dir(dir.path().join("tmp")).unwrap() {
+        std::fs::remove_dir_all(entry.unwrap().path()).unwrap();
+    }
+    // Isolated, the sweep's process plans from the model description alone: every set's
+    // worker dies in its set-up, and the sweep reports that with the table written.
+    let isolated: Vec<&str> = args.iter().copied().chain(["--isolate"]).collect();
+    let output = sweep(&fmu, dir.path(), "iso", &isolated);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("error: every set failed (set 0: "),
+        "{stderr}"
+    );
+    let csv = std::fs::read_to_string(dir.path().join("iso/sweep.csv")).unwrap();
+    // (The reason holds commas: the CSV line, not a naively split cell.)
+    let rows: Vec<&str> = csv.lines().skip(1).collect();
+    assert_eq!(rows.len(), 2, "{csv}");
+    for row in rows {
+        assert!(
+            row.contains("Arm.fmu died in the set-up (opening the FMU")
+                && row.contains("killed by signal 11 (SIGSEGV)"),
+            "{csv}"
+        );
+    }
+    let left: Vec<_> = std::fs::read_dir(dir.path().join("tmp")).unwrap().collect();
+    assert!(left.is_empty(), "left in TMPDIR: {left:?}");
+}

@@ -66,7 +66,14 @@ fn results_are_bitwise_the_same_on_one_and_two_workers() {
         samples: 4,
         seed: 11,
     };
-    let plan = SweepPlan::new(&fmu, &run(3), &specs(&PARAMS), design, &Laws::builtin()).unwrap();
+    let plan = SweepPlan::new(
+        fmu.described(),
+        &run(3),
+        &specs(&PARAMS),
+        design,
+        &Laws::builtin(),
+    )
+    .unwrap();
     let one = run_sweep(&fmu, &plan, &Laws::builtin(), Shard::ALL, 1, &|_| ()).unwrap();
     let two = run_sweep(&fmu, &plan, &Laws::builtin(), Shard::ALL, 2, &|_| ()).unwrap();
     assert_eq!(one.len(), 4);
@@ -90,7 +97,7 @@ fn every_set_equals_the_experiment_set_up_by_hand() {
         seed: 5,
     };
     let plan = SweepPlan::new(
-        &fmu,
+        fmu.described(),
         &run(trials),
         &specs(&PARAMS),
         design,
@@ -144,7 +151,7 @@ fn a_set_the_plant_rejects_is_a_failed_row_and_the_others_run() {
         return;
     };
     let plan = SweepPlan::new(
-        &fmu,
+        fmu.described(),
         &run(2),
         &specs(&["m1=-1,6"]),
         Design::Grid,
@@ -208,18 +215,18 @@ fn a_registered_law_runs_with_its_parameters() {
         ..run(3)
     };
     let friction = specs(&["joint1.alpha0=2,3"]);
-    let plan = SweepPlan::new(&fmu, &scaled, &friction, Design::Grid, &laws).unwrap();
+    let plan = SweepPlan::new(fmu.described(), &scaled, &friction, Design::Grid, &laws).unwrap();
     assert_eq!(plan.spec().law, "scaled");
     assert_eq!(plan.spec().law_params.get("scale"), Some(&0.5));
     let with_law = run_sweep(&fmu, &plan, &laws, Shard::ALL, 2, &|_| ()).unwrap();
     // The same sets with the built-in pd law and the learning gain halved by hand.
     let halved = specs(&["joint1.alpha0=2,3", "ilc.learning_gain=3"]);
-    let plan = SweepPlan::new(&fmu, &run(3), &halved, Design::Grid, &laws).unwrap();
+    let plan = SweepPlan::new(fmu.described(), &run(3), &halved, Design::Grid, &laws).unwrap();
     let by_hand = run_sweep(&fmu, &plan, &laws, Shard::ALL, 1, &|_| ()).unwrap();
     let errors = |o: &[SetOutcome]| bits(o).into_iter().map(|(_, _, e)| e).collect::<Vec<_>>();
     assert_eq!(errors(&with_law), errors(&by_hand));
     // ... and they differ from the paper's gain, so the parameter did reach the law.
-    let plan = SweepPlan::new(&fmu, &run(3), &friction, Design::Grid, &laws).unwrap();
+    let plan = SweepPlan::new(fmu.described(), &run(3), &friction, Design::Grid, &laws).unwrap();
     let paper = run_sweep(&fmu, &plan, &laws, Shard::ALL, 2, &|_| ()).unwrap();
     assert_ne!(errors(&with_law)[0][1], errors(&paper)[0][1]);
 
@@ -231,7 +238,7 @@ fn a_registered_law_runs_with_its_parameters() {
         ..run(3)
     };
     let params = specs(&["joint1.alpha0=2", "law.scale=±100%:3"]);
-    let plan = SweepPlan::new(&fmu, &swept, &params, Design::Grid, &laws).unwrap();
+    let plan = SweepPlan::new(fmu.described(), &swept, &params, Design::Grid, &laws).unwrap();
     let mut outcomes = run_sweep(&fmu, &plan, &laws, Shard::ALL, 2, &|_| ()).unwrap();
     let scales: Vec<f64> = outcomes.iter().map(|o| o.values[1]).collect();
     assert_eq!(scales, [0.0, 0.5, 1.0]);
@@ -256,7 +263,13 @@ fn unknown_laws_and_law_parameters_are_refused_by_name() {
             law_params: params.iter().map(|&(n, v)| (n.to_owned(), v)).collect(),
             ..run(1)
         };
-        match SweepPlan::new(&fmu, &run, &specs(&["m1=6"]), Design::Grid, &laws) {
+        match SweepPlan::new(
+            fmu.described(),
+            &run,
+            &specs(&["m1=6"]),
+            Design::Grid,
+            &laws,
+        ) {
             Ok(_) => panic!("{law} {params:?} was accepted"),
             Err(e) => e.to_string(),
         }
@@ -279,13 +292,13 @@ fn unknown_laws_and_law_parameters_are_refused_by_name() {
         ..run(1)
     };
     let swept = specs(&["law.scale=1", "law.gamma=1,2"]);
-    let e = match SweepPlan::new(&fmu, &run, &swept, Design::Grid, &laws) {
+    let e = match SweepPlan::new(fmu.described(), &run, &swept, Design::Grid, &laws) {
         Ok(_) => panic!("law.gamma was accepted"),
         Err(e) => e.to_string(),
     };
     assert!(e.contains("no parameter `gamma` (it takes: scale)"), "{e}");
     let e = match SweepPlan::new(
-        &fmu,
+        fmu.described(),
         &run,
         &specs(&["law.scale=±10%:3"]),
         Design::Grid,

@@ -105,7 +105,7 @@ fn compare(path: &Path, friction: Friction) {
     let trajectory: Arc<dyn Trajectory> = Arc::new(PaperTrajectory::new());
     let ours = run(arm_experiment(&fmu, "ours", trajectory.clone(), &config, None).unwrap());
     let import: Fmi2Import = fmi::import::from_path(path).unwrap();
-    let settings = settings_with_run(&fmu, &config).unwrap();
+    let settings = settings_with_run(fmu.described(), &config).unwrap();
     let controller = IlcController::new(trajectory, &settings, config.step).unwrap();
     let slave = FmiCrateSlave::new(&import, &fmu, &config);
     let theirs = run(IlcExperiment::new(slave, controller).unwrap());
