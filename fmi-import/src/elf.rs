@@ -12,6 +12,7 @@ use object::read::elf::{ElfFile, FileHeader, ProgramHeader};
 use object::{Architecture, Endianness, FileKind, Object, ObjectKind, ObjectSection, ObjectSymbol};
 
 use super::error::{ImportError, Result};
+use super::library::FMI2_CS_FUNCTIONS;
 
 /// The architecture this importer can load libraries of.
 #[cfg(target_arch = "x86_64")]
@@ -28,6 +29,18 @@ const HOST: Architecture = Architecture::I386;
 pub struct LibraryImage {
     /// The exported (defined, global) dynamic symbols whose names start with `fmi2`, sorted.
     pub fmi_symbols: Vec<String>,
+}
+
+impl LibraryImage {
+    /// The FMI 2.0 Co-Simulation functions ([`FMI2_CS_FUNCTIONS`]) the library does not
+    /// export, in the standard's order.
+    pub fn missing_functions(&self) -> Vec<&'static str> {
+        FMI2_CS_FUNCTIONS
+            .iter()
+            .copied()
+            .filter(|f| !self.fmi_symbols.iter().any(|s| s == f))
+            .collect()
+    }
 }
 
 /// Reads `file` (shown in errors as `shown`) as an ELF shared object: every loadable segment

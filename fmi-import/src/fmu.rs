@@ -228,6 +228,23 @@ pub fn inspect(path: impl AsRef<Path>, options: &OpenOptions) -> Result<Inspecti
     })
 }
 
+impl Inspection {
+    /// The model description, indexed, when the binary is a library [`Fmu::open`] would load
+    /// as far as its file tells: an intact ELF shared object for this machine that exports
+    /// all 34 FMI 2.0 CS functions. Otherwise the error `Fmu::open` gives for it, found
+    /// without loading the library.
+    pub fn into_described(self) -> Result<Described> {
+        let image = self.library?;
+        if let Some(&symbol) = image.missing_functions().first() {
+            return Err(ImportError::MissingSymbol {
+                path: self.binary,
+                symbol,
+            });
+        }
+        Ok(Described::new(self.description))
+    }
+}
+
 /// Unpacks `path`, reads its model description (logging the findings) and requires
 /// Co-Simulation.
 fn unpack_and_describe(

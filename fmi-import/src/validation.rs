@@ -1,5 +1,6 @@
 //! [`validate`]: everything the FMI 2.0 rules find in an FMU's model description, refusing
-//! and merely non-conforming alike (what `cosim validate` lists), and whether the FMU opens.
+//! and merely non-conforming alike (what `cosim validate` lists), and whether the FMU would
+//! open, judged from its files: its library is read as an ELF file, never loaded.
 
 use std::path::Path;
 
@@ -7,7 +8,7 @@ use model_description::{Finding, ModelDescription, Severity};
 
 use super::archive::{self, ArchiveLimits};
 use super::error::{ImportError, Result};
-use super::fmu::{read_description_text, Fmu};
+use super::fmu::{inspect, read_description_text, Inspection, OpenOptions};
 
 /// What [`validate`] found in one FMU.
 #[derive(Debug)]
@@ -16,8 +17,9 @@ pub struct Validation {
     pub description: ModelDescription,
     /// Every broken rule, in document order.
     pub findings: Vec<Finding>,
-    /// Why the FMU does not open although no finding refuses it (a missing binary or
-    /// symbol, no CoSimulation), if it does not.
+    /// Why the FMU does not open although no finding refuses it (no CoSimulation; a
+    /// binary that is missing, truncated, for another machine or lacking an FMI function),
+    /// if it does not.
     pub open_error: Option<ImportError>,
 }
 
@@ -33,9 +35,11 @@ impl Validation {
 }
 
 /// Unpacks the FMU at `path` and reads its model description, listing every rule it
-/// breaks; then, when none refuses it, opens it as [`Fmu::open`] does. Errors are what
-/// stops the reading: an unreadable archive, no modelDescription.xml, XML that is not
-/// well-formed or not of the schema (with line and column).
+/// breaks; then, when none refuses it, inspects it as [`Inspection::into_described`] does
+/// (what [`Fmu::open`](crate::Fmu::open) checks before it loads the library, without
+/// loading it: validating an FMU runs none of its code). Errors are what stops the reading:
+/// an unreadable archive, no modelDescription.xml, XML that is not well-formed or not of
+/// the schema (with line and column).
 pub fn validate(path: &Path) -> Result<Validation> {
     let dir = archive::unpack(path, &ArchiveLimits::default())?;
     let xml = read_description_text(path, dir.path())?;
@@ -47,7 +51,12 @@ pub fn validate(path: &Path) -> Result<Validation> {
     })?;
     let findings = description.findings();
     let refused = findings.iter().any(|f| f.severity() == Severity::Refuse);
-    let open_error = if refused { None } else { Fmu::open(path).err() };
+    let open_error = match refused {
+        true => None,
+        false => inspect(path, &OpenOptions::default())
+            .and_then(Inspection::into_described)
+            .err(),
+    };
     Ok(Validation {
         description,
         findings,

@@ -4,7 +4,7 @@
 
 use anyhow::Context;
 use clap::Args;
-use fmi_import::{Inspection, OpenOptions, FMI2_CS_FUNCTIONS};
+use fmi_import::{Inspection, OpenOptions};
 use model_description::{
     ModelDescription, ScalarVariable, SimpleTypeKind, StartValue, VariableType,
 };
@@ -47,11 +47,7 @@ fn binary_report(inspection: &Inspection) -> (String, Option<String>) {
                 image.fmi_symbols.len(),
                 image.fmi_symbols.join(" ")
             );
-            let missing: Vec<&str> = FMI2_CS_FUNCTIONS
-                .iter()
-                .copied()
-                .filter(|f| !image.fmi_symbols.iter().any(|s| s == f))
-                .collect();
+            let missing = image.missing_functions();
             (!missing.is_empty()).then(|| {
                 format!(
                     "{} does not export the FMI 2.0 functions {}",

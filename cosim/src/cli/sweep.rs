@@ -7,7 +7,7 @@ use anyhow::Context;
 use clap::Args;
 use cosim::master::{Friction, Laws};
 use cosim::sweep::{run_sweep_on, worker_count, InProcess, SweepPlan, SweepRun};
-use fmi_import::{inspect, Described, Fmu, OpenOptions};
+use fmi_import::{inspect, Described, Fmu, Inspection, OpenOptions};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use param_sweep::{
     merge_shards, prepare_results_dir, write_results, Design, Manifest, ParamSpec, Shard, SweepRow,
@@ -112,12 +112,9 @@ fn progress(sets: u64) -> ProgressBar {
 /// code runs in the sweep's process), after checking that the library is one this machine
 /// can load, so that a truncated or foreign library is refused before any worker starts.
 fn inspected_plant(path: &Path) -> anyhow::Result<Described> {
-    let inspection = inspect(path, &OpenOptions::default())
-        .with_context(|| format!("cannot open FMU {}", path.display()))?;
-    inspection
-        .library
-        .with_context(|| format!("cannot open FMU {}", path.display()))?;
-    Ok(Described::new(inspection.description))
+    inspect(path, &OpenOptions::default())
+        .and_then(Inspection::into_described)
+        .with_context(|| format!("cannot open FMU {}", path.display()))
 }
 
 /// The sweep `args` asks for, resolved against the plant `plant` describes, its law looked

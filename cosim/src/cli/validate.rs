@@ -1,7 +1,8 @@
 //! `cosim validate FMU`: every rule of FMI 2.0 that the FMU's model description breaks, as
 //! `fmpy validate` lists its problems, each marked as an error (cosim refuses the FMU) or a
-//! warning (cosim runs it; `--strict` refuses it), and whether the FMU opens. The exit
-//! status is 0 without findings and 1 with any.
+//! warning (cosim runs it; `--strict` refuses it), and whether the FMU opens, judged from
+//! its files (the library is read as an ELF file and never loaded: validating an untrusted
+//! FMU runs none of its code). The exit status is 0 without findings and 1 with any.
 
 use clap::Args;
 use fmi_import::validate;

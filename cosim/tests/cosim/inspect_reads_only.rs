@@ -86,3 +86,45 @@ fn a_truncated_library_is_reported_by_inspect_and_refused_by_simulate() {
         "{stderr}"
     );
 }
+
+#[test]
+fn validate_judges_the_library_from_its_file_without_loading_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let marker = dir.path().join("constructor-ran");
+    let define = format!("-DSTUB_CONSTRUCTOR_FILE=\"{}\"", marker.display());
+    let fmu = stub_fmu_with(
+        dir.path(),
+        "Ctor.fmu",
+        &stub_description(),
+        &compile_stub(&[&define]),
+    );
+    let (status, stdout, stderr) = cosim(&["validate", fmu.to_str().unwrap()]);
+    assert_eq!(
+        (status, stdout.trim()),
+        (Some(0), "No problems found."),
+        "{stderr}"
+    );
+    assert!(!marker.exists(), "validate ran the library's constructor");
+
+    // What Fmu::open would refuse, refused from the file: a missing function, a library
+    // cut short.
+    let full = stub_library();
+    for (name, library, expected) in [
+        (
+            "NoStep.fmu",
+            compile_stub(&["-DOMIT_fmi2DoStep"]),
+            "the FMU does not open: shared library binaries/linux64/Stub.so does not export \
+             the FMI 2.0 function fmi2DoStep",
+        ),
+        (
+            "Cut.fmu",
+            full[..full.len() / 2].to_vec(),
+            "the FMU does not open: shared library binaries/linux64/Stub.so",
+        ),
+    ] {
+        let fmu = stub_fmu_with(dir.path(), name, &stub_description(), &library);
+        let (status, stdout, stderr) = cosim(&["validate", fmu.to_str().unwrap()]);
+        assert_eq!(status, Some(1), "{name}: {stdout}{stderr}");
+        assert!(stdout.contains(expected), "{name}: {stdout}");
+    }
+}
