@@ -37,6 +37,30 @@ pub enum MasterError {
         /// The controller's joints.
         joints: usize,
     },
+    /// A plant output read in an ILC trial is NaN or ±inf: the trial is neither learned from
+    /// nor recorded, so the memory stays finite.
+    #[error(
+        "non-finite plant output {output} = {value} at step {k} (t = {t} s) of trial {trial}; \
+         the trial is not learned from{}",
+        if value.is_nan() {
+            " (NaN is also what the master reads when the FMU returns fmi2OK from \
+             fmi2GetReal without writing the value)"
+        } else {
+            ""
+        }
+    )]
+    NonFiniteOutput {
+        /// The trial.
+        trial: u64,
+        /// The output (`q<j>` or `dq<j>`).
+        output: String,
+        /// Communication step index.
+        k: usize,
+        /// Communication point t_k.
+        t: f64,
+        /// The value read.
+        value: f64,
+    },
     /// A simulation setting is invalid.
     #[error("invalid simulation setting {name} = {value:?}: {reason}")]
     Setting {

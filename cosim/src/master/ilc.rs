@@ -8,7 +8,8 @@
 //! 1. the slave is restarted ([`Slave::restart`]: back to the state right after
 //!    initialization, q(0) = q_d(0), q̇(0) = q̇_d(0) when the slave was set up from the
 //!    trajectory) and the controller reset;
-//! 2. for k = 0..N−1: read y_k = (q(t_k), q̇(t_k)), τ_k = controller(k, t_k, y_k), record
+//! 2. for k = 0..N−1: read y_k = (q(t_k), q̇(t_k)) (a NaN or ±inf in it fails the trial,
+//!    [`MasterError::NonFiniteOutput`]), τ_k = controller(k, t_k, y_k), record
 //!    (t_k, e_k, ė_k, τ_k), set τ_k and `do_step(t_k, h)` — τ is held over [t_k, t_{k+1}];
 //! 3. at k = N: read y_N and record it with the controller's value τ_N at t_N (the torque
 //!    the law would command at the end of the trial; it is never applied). The record thus
@@ -279,9 +280,26 @@ impl<S: Slave> IlcExperiment<S> {
         let trajectory = self.controller.trajectory().clone();
         for k in 0..=steps {
             let t = k as f64 * h;
+            // NaN, not the last step's values: an FMU that reports success without writing
+            // an output is noticed, as in a plain simulation.
+            self.y.fill(f64::NAN);
             self.slave
                 .get_outputs(&mut self.y)
                 .map_err(failed("get_outputs", k))?;
+            if let Some(i) = self.y.iter().position(|v| !v.is_finite()) {
+                let (kind, joint) = if i < n {
+                    ("q", i + 1)
+                } else {
+                    ("dq", i + 1 - n)
+                };
+                return Err(MasterError::NonFiniteOutput {
+                    trial,
+                    output: format!("{kind}{joint}"),
+                    k,
+                    t,
+                    value: self.y[i],
+                });
+            }
             if let Some((noise, truth)) = &mut self.noise {
                 let (q, dq) = self.y.split_at(n);
                 truth.push_measured(t, q, dq, &self.tau, &*trajectory)?;

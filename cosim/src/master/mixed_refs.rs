@@ -91,14 +91,15 @@ impl MixedRefs {
         self.len == 0
     }
 
-    /// Reads every variable into `values` (length [`Self::len`]).
+    /// Reads every variable into `values` (length [`Self::len`]). A Real the FMU does not
+    /// write (it returns fmi2OK from fmi2GetReal all the same) reads as NaN, not as what
+    /// `values` held before, whichever process and buffer the read is for.
     pub fn get(&mut self, instance: &mut Instance, values: &mut [f64]) -> Result<(), ImportError> {
         if self.all_real {
+            values.fill(f64::NAN);
             return instance.get_reals(&self.real.refs, values);
         }
         if !self.real.slots.is_empty() {
-            // As the master's own buffers do: a value the FMU does not write reads as NaN,
-            // not as the one of the call before.
             self.real.buffer.fill(f64::NAN);
             instance.get_reals(&self.real.refs, &mut self.real.buffer)?;
             for (&slot, &v) in self.real.slots.iter().zip(&self.real.buffer) {

@@ -25,6 +25,8 @@ struct Logged {
     tau: [f64; 2],
     calls: Vec<Call>,
     fail_at_step: Option<usize>,
+    /// (trial, step): dq2 reads as +inf there.
+    infinite_at: Option<(usize, usize)>,
 }
 
 impl Slave for Logged {
@@ -56,8 +58,17 @@ impl Slave for Logged {
         Ok(())
     }
     fn get_outputs(&mut self, y: &mut [f64]) -> Result<(), SlaveError> {
+        let trial = self.calls.iter().filter(|c| **c == Call::Restart).count();
+        let last_restart = self.calls.iter().rposition(|c| *c == Call::Restart);
+        let steps = self.calls[last_restart.map_or(0, |r| r + 1)..]
+            .iter()
+            .filter(|c| matches!(c, Call::Step(..)))
+            .count();
         self.calls.push(Call::Get);
         y.copy_from_slice(&[self.q[0], self.q[1], self.dq[0], self.dq[1]]);
+        if self.infinite_at == Some((trial, steps)) {
+            y[3] = f64::INFINITY;
+        }
         Ok(())
     }
     fn restart(&mut self) -> Result<(), SlaveError> {
@@ -220,4 +231,35 @@ fn a_slave_with_the_wrong_signals_is_rejected() {
         err.contains("2 inputs and 1 outputs") && err.contains("needs 2 inputs"),
         "{err}"
     );
+}
+
+#[test]
+fn a_non_finite_output_fails_its_trial_before_anything_is_learned_from_it() {
+    let slave = Logged {
+        infinite_at: Some((2, 37)),
+        ..Logged::default()
+    };
+    let mut experiment = IlcExperiment::new(slave, controller()).unwrap();
+    let mut saved = Vec::new();
+    let err = experiment
+        .run(3, &AtomicBool::new(false), |o| {
+            saved.push(o.trial);
+            Ok::<(), std::io::Error>(())
+        })
+        .unwrap_err();
+    assert!(
+        matches!(&err, MasterError::NonFiniteOutput { trial: 2, output, k: 37, value, .. }
+            if output == "dq2" && *value == f64::INFINITY),
+        "{err:?}"
+    );
+    assert!(
+        err.to_string()
+            .starts_with("non-finite plant output dq2 = inf at step 37 (t = 0.37 s) of trial 2"),
+        "{err}"
+    );
+    // Trial 1 was saved and learned from; trial 2 neither.
+    assert_eq!(saved, [1]);
+    assert_eq!(experiment.controller().memory().trials(), 1);
+    let feedforward = experiment.controller().memory().feedforward(0);
+    assert!(feedforward.iter().all(|v| v.is_finite()));
 }
