@@ -4,7 +4,7 @@
 //! `FILE.partial` as they are computed, renamed to `FILE` when the run completes; with
 //! `--isolate` each component runs in a worker process of its own (`isolate_run`).
 
-use super::simulate::{simulate_to_file, write_output};
+use super::simulate::{refuse_non_finite, simulate_to_file, write_output};
 use super::values::{finite, positive};
 use anyhow::Context;
 use clap::Args;
@@ -55,6 +55,11 @@ pub struct RunArgs {
     /// each is the shortest text that reads back to the same double, as FMPy 0.3.32 writes it.
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u8).range(1..=17))]
     digits: Option<u8>,
+    /// Accept NaN and ±inf outputs. By default the results are written, the first
+    /// non-finite value is reported (component, variable and time) and the exit status is
+    /// non-zero.
+    #[arg(long)]
+    allow_non_finite: bool,
     #[command(flatten)]
     isolation: super::isolate::IsolateArgs,
 }
@@ -115,18 +120,17 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         .collect();
     let format = RealFormat::from_digits(args.digits);
     let (input, spec) = (options.input.as_ref(), &setup.spec);
-    match args.out.as_deref() {
-        Some(path) => {
-            simulate_to_file(&mut slave, input, spec, path, &names, &kinds, format)
-                .with_context(cannot)?;
-        }
+    let rows = match args.out.as_deref() {
+        Some(path) => simulate_to_file(&mut slave, input, spec, path, &names, &kinds, format)
+            .with_context(cannot)?,
         None => {
             let rows = simulate(&mut slave, input, spec).with_context(cannot)?;
             write_output(None, |out| {
                 write_result_csv(out, &names, &kinds, &rows, format)
             })?;
+            rows
         }
-    }
+    };
     // The results are complete before the components are terminated: a failure (or a
     // crash) there is reported without losing them.
     let shown = args
@@ -135,7 +139,8 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         .map_or("standard output".to_owned(), |p| p.display().to_string());
     slave.terminate().with_context(|| {
         format!("the simulation completed and its results are in {shown}, but ending it failed")
-    })
+    })?;
+    refuse_non_finite(&names, &rows, args.allow_non_finite)
 }
 
 /// The system of `ssp` with its components in this process.

@@ -127,8 +127,18 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         .with_context(|| {
             format!("the simulation completed and its results are in {shown}, but ending it failed")
         })?;
-    match first_non_finite(names, &rows) {
-        Some(found) if !args.allow_non_finite => Err(anyhow::anyhow!(
+    refuse_non_finite(names, &rows, args.allow_non_finite)
+}
+
+/// The error of a result whose `rows` (columns `names`) hold a NaN or ±inf, naming the first
+/// (variable and time), unless `allow` (`--allow-non-finite`); the rows are written already.
+pub(super) fn refuse_non_finite(
+    names: &[String],
+    rows: &[Vec<f64>],
+    allow: bool,
+) -> anyhow::Result<()> {
+    match first_non_finite(names, rows) {
+        Some(found) if !allow => Err(anyhow::anyhow!(
             "{found}; the results are written, --allow-non-finite accepts them"
         )),
         _ => Ok(()),

@@ -140,7 +140,7 @@ fn an_isolated_run_equals_the_in_process_run_byte_for_byte() {
 
 /// A → B: the sound Stub A (u bound to 2, so A.x = 2 t) drives B's input with A.x; B is the
 /// Stub compiled with `defines`, as `dir/resources/b.fmu`. Returns the SSD.
-fn stub_chain(dir: &Path, defines: &[&str]) -> std::path::PathBuf {
+pub(crate) fn stub_chain(dir: &Path, defines: &[&str]) -> std::path::PathBuf {
     let connectors = [("x", "output"), ("u", "input")];
     let binding = inline_binding("", &parameter("u", "Real", "2", None));
     let text = ssd(
