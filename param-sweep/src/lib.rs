@@ -38,9 +38,11 @@
 //! # Results
 //!
 //! `DIR/sweep.csv` ([`SweepRow`]), `DIR/sweep.json` ([`Manifest`]: the spec, its hash, the
-//! shard) and `DIR/sweep.png` ([`plot_sweep`]), each written atomically. `DIR` is created
-//! and checked ([`prepare_results_dir`]) before any set runs; an earlier sweep's files in it
-//! stay until the new ones replace them. A set is *converged* when
+//! shard) and `DIR/sweep.png` ([`plot_sweep`]), each written atomically when the sweep
+//! completes. When its sets start to run ([`start_results`]), `DIR` is created and checked,
+//! an earlier sweep's files in it are removed, and each set's row goes to
+//! `DIR/sweep.csv.partial` ([`PartialTable`]) as it completes, so a sweep that is killed
+//! keeps what it computed under a name that says so. A set is *converged* when
 //! error_l1(final)/error_l1(1) ≤ the threshold (default 1/500) and error_l1 does not increase
 //! from one trial to the next over the tail, the last ⌈trials/10⌉ trials (at least 2); see
 //! [`converged`].
@@ -63,8 +65,8 @@ pub use merge::merge_shards;
 pub use outcome::{converged, tail_length, SetOutcome, SweepRow};
 pub use plot::plot_sweep;
 pub use prng::SplitMix64;
-pub use results::{prepare_results_dir, read_results, write_results, SWEEP_PNG};
+pub use results::{prepare_results_dir, read_results, start_results, write_results, SWEEP_PNG};
 pub use shard::Shard;
 pub use spec::{ParamSpec, ParamValues, SweepError};
 pub use summary::SweepSummary;
-pub use table::{read_sweep_csv, write_sweep_csv, SWEEP_CSV};
+pub use table::{read_sweep_csv, write_sweep_csv, PartialTable, SWEEP_CSV, SWEEP_CSV_PARTIAL};

@@ -1,11 +1,11 @@
 //! A sweep's results directory: `sweep.csv`, `sweep.json` and `sweep.png`, written and read
 //! together.
 
-use crate::manifest::Manifest;
+use crate::manifest::{Manifest, SWEEP_JSON};
 use crate::outcome::SweepRow;
 use crate::plot::plot_sweep;
 use crate::spec::SweepError;
-use crate::table::{read_sweep_csv, write_sweep_csv, SWEEP_CSV};
+use crate::table::{read_sweep_csv, write_sweep_csv, PartialTable, SWEEP_CSV, SWEEP_CSV_PARTIAL};
 use atomic_write::remove_if_present;
 use std::path::Path;
 
@@ -13,10 +13,8 @@ use std::path::Path;
 pub const SWEEP_PNG: &str = "sweep.png";
 
 /// Makes `dir` ready to receive results: creates it (and its parents) if needed and checks
-/// that a file can be created in it, with a probe file that is removed again. Nothing in
-/// `dir` is touched, so the results of an earlier sweep there stay until the new ones
-/// replace them. `cosim sweep` calls this before it runs any set, so that a bad `--out` is
-/// reported at once rather than after the whole sweep.
+/// that a file can be created in it, with a probe file that is removed again. Nothing else in
+/// `dir` is touched ([`start_results`] removes an earlier sweep's files).
 pub fn prepare_results_dir(dir: &Path) -> Result<(), SweepError> {
     let fail = |reason: String| SweepError::File {
         path: dir.to_owned(),
@@ -38,6 +36,22 @@ pub fn prepare_results_dir(dir: &Path) -> Result<(), SweepError> {
     // The probe is empty and ours; failing to remove it leaves a harmless hidden file.
     let _ = std::fs::remove_file(&probe);
     Ok(())
+}
+
+/// Starts the results of a sweep with parameters `names` in `dir`, when its sets are about to
+/// run: prepares `dir` ([`prepare_results_dir`]), removes an earlier sweep's table, manifest
+/// and plot (so that a sweep that does not complete never leaves them looking like its own
+/// results) and creates the [`PartialTable`] its rows go to as they complete.
+pub fn start_results(dir: &Path, names: &[String]) -> Result<PartialTable, SweepError> {
+    prepare_results_dir(dir)?;
+    for name in [SWEEP_CSV, SWEEP_JSON, SWEEP_PNG] {
+        let path = dir.join(name);
+        remove_if_present(&path).map_err(|e| SweepError::File {
+            path: path.clone(),
+            reason: format!("cannot remove the earlier sweep's file: {e}"),
+        })?;
+    }
+    PartialTable::create(&dir.join(SWEEP_CSV_PARTIAL), names)
 }
 
 /// Prepares `dir` ([`prepare_results_dir`]) and writes the table, the manifest and the plot,

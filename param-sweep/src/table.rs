@@ -49,6 +49,21 @@ fn cell(value: Option<f64>) -> String {
     s
 }
 
+/// The cells of `row`, in the order of [`header`].
+fn record(row: &SweepRow) -> Vec<String> {
+    let mut record = vec![row.set.to_string()];
+    record.extend(row.values.iter().map(|v| cell(Some(*v))));
+    record.extend([
+        cell(row.error_l1_first),
+        cell(row.error_l1_10),
+        cell(row.error_l1_final),
+        cell(row.reduction),
+        row.converged.to_string(),
+        row.failure.clone(),
+    ]);
+    record
+}
+
 /// Writes `rows` (ordered by set) with parameter columns `names` to `path` atomically.
 pub fn write_sweep_csv(path: &Path, names: &[String], rows: &[SweepRow]) -> Result<(), SweepError> {
     let mut out = csv::Writer::from_writer(Vec::new());
@@ -58,17 +73,7 @@ pub fn write_sweep_csv(path: &Path, names: &[String], rows: &[SweepRow]) -> Resu
     };
     out.write_record(header(names)).map_err(io)?;
     for row in rows {
-        let mut record = vec![row.set.to_string()];
-        record.extend(row.values.iter().map(|v| cell(Some(*v))));
-        record.extend([
-            cell(row.error_l1_first),
-            cell(row.error_l1_10),
-            cell(row.error_l1_final),
-            cell(row.reduction),
-            row.converged.to_string(),
-            row.failure.clone(),
-        ]);
-        out.write_record(&record).map_err(io)?;
+        out.write_record(record(row)).map_err(io)?;
     }
     let bytes = out.into_inner().map_err(|e| SweepError::File {
         path: path.to_owned(),
@@ -327,5 +332,66 @@ mod tests {
         )
         .unwrap();
         assert_eq!(read_sweep_csv(&path, &manifest()).unwrap().len(), 2);
+    }
+}
+
+/// File name of the table a running sweep writes its rows to as its sets complete.
+pub const SWEEP_CSV_PARTIAL: &str = "sweep.csv.partial";
+
+/// The rows of a running sweep, each written to `sweep.csv.partial` as its set completes (in
+/// the order the sets complete, so not necessarily by index), so that a sweep killed by a
+/// signal or a crash of an FMU in its process keeps the sets it completed. The columns are
+/// those of `sweep.csv`.
+#[derive(Debug)]
+pub struct PartialTable {
+    path: std::path::PathBuf,
+    out: csv::Writer<std::fs::File>,
+}
+
+impl PartialTable {
+    /// Creates `path` (replacing an earlier one) with the header for parameters `names`.
+    pub fn create(path: &Path, names: &[String]) -> Result<Self, SweepError> {
+        let file = std::fs::File::create(path).map_err(|e| SweepError::File {
+            path: path.to_owned(),
+            reason: format!("cannot create it: {e}"),
+        })?;
+        let mut table = Self {
+            path: path.to_owned(),
+            out: csv::Writer::from_writer(file),
+        };
+        table.write(header(names))?;
+        Ok(table)
+    }
+
+    /// Appends `row` and hands it to the operating system.
+    pub fn push(&mut self, row: &SweepRow) -> Result<(), SweepError> {
+        self.write(record(row))
+    }
+
+    /// The file's path.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Writes one record and flushes it.
+    fn write(&mut self, record: Vec<String>) -> Result<(), SweepError> {
+        let failed = |reason: String| SweepError::File {
+            path: self.path.clone(),
+            reason,
+        };
+        self.out
+            .write_record(record)
+            .map_err(|e| failed(e.to_string()))?;
+        self.out.flush().map_err(|e| failed(e.to_string()))
+    }
+
+    /// Removes the file: the complete table is written.
+    pub fn remove(self) -> Result<(), SweepError> {
+        let Self { path, out } = self;
+        drop(out);
+        atomic_write::remove_if_present(&path).map_err(|e| SweepError::File {
+            path: path.clone(),
+            reason: format!("cannot remove it after writing the complete table: {e}"),
+        })
     }
 }

@@ -10,11 +10,12 @@ use cosim::sweep::{run_sweep_on, worker_count, InProcess, SweepPlan, SweepRun};
 use fmi_import::{inspect, Described, Fmu, Inspection, OpenOptions};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use param_sweep::{
-    merge_shards, prepare_results_dir, write_results, Design, Manifest, ParamSpec, Shard, SweepRow,
-    SweepSummary,
+    merge_shards, start_results, write_results, Design, Manifest, ParamSpec, SetOutcome, Shard,
+    SweepRow, SweepSummary,
 };
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
+use std::sync::{Mutex, PoisonError};
 use std::time::Instant;
 
 /// Arguments of `cosim sweep`.
@@ -72,8 +73,9 @@ pub struct SweepArgs {
           value_parser = |s: &str| s.parse::<Shard>().map_err(|e| e.to_string()))]
     shard: Option<Shard>,
     /// Results directory (sweep.csv, sweep.json, sweep.png), created and checked before any
-    /// set runs; files of an earlier sweep in it are replaced only when the new ones are
-    /// written.
+    /// set runs, when the files of an earlier sweep in it are removed; each set's row goes to
+    /// sweep.csv.partial as it completes (in the order the sets complete), removed when the
+    /// complete table is written.
     #[arg(long, value_name = "DIR", default_value = "results/sweep")]
     out: PathBuf,
     #[command(flatten)]
@@ -154,7 +156,6 @@ pub fn run(args: &SweepArgs, laws: &Laws) -> anyhow::Result<()> {
         None => &inspected_plant(&args.fmu)?,
     };
     let plan = plan(args, plant, laws)?;
-    prepare_results_dir(&args.out)?;
     let shard = args.shard.unwrap_or(Shard::ALL);
     let jobs = match args.jobs {
         Some(j) => usize::try_from(j).context("--jobs is too large")?,
@@ -167,9 +168,19 @@ pub fn run(args: &SweepArgs, laws: &Laws) -> anyhow::Result<()> {
         plan.sets(),
         args.trials
     );
+    let partial = Mutex::new(start_results(&args.out, &plan.spec().param_names())?);
+    let partial_error = Mutex::new(None);
     let bar = progress(count);
     let running = Instant::now();
-    let done = |_: &_| bar.inc(1);
+    let done = |outcome: &SetOutcome| {
+        bar.inc(1);
+        let row = SweepRow::new(outcome, args.converged_ratio);
+        let mut table = partial.lock().unwrap_or_else(PoisonError::into_inner);
+        if let Err(e) = table.push(&row) {
+            let mut first = partial_error.lock().unwrap_or_else(PoisonError::into_inner);
+            first.get_or_insert(e);
+        }
+    };
     let outcomes = match &fmu {
         Some(fmu) => run_sweep_on(plant, &plan, laws, shard, jobs, &InProcess(fmu), &done)?,
         None => {
@@ -193,6 +204,17 @@ pub fn run(args: &SweepArgs, laws: &Laws) -> anyhow::Result<()> {
     if let Some(problem) = write_results(&args.out, &manifest, &rows)? {
         log::warn!("{problem}");
     }
+    if let Some(e) = partial_error
+        .into_inner()
+        .unwrap_or_else(PoisonError::into_inner)
+    {
+        // The complete table is written; only the record of sets so far was lost.
+        log::warn!("the rows of the sets as they completed could not all be written: {e}");
+    }
+    partial
+        .into_inner()
+        .unwrap_or_else(PoisonError::into_inner)
+        .remove()?;
     print_summary(&rows, &args.out);
     eprintln!("sweep: {:.1} s in all", started.elapsed().as_secs_f64());
     let failed = SweepSummary::failed(&rows);

@@ -259,19 +259,24 @@ fn a_signal_ends_simulate_and_sweep_at_once_leaving_no_unpacked_fmu_nor_stale_ou
             .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
             .collect();
         left.sort();
-        // simulate removed the earlier out.csv when it started (a stale result is never
+        // Each removed the earlier result when it started (a stale result is never
         // presented as this run's) and keeps the rows it computed under a name that says
-        // they are partial; the sweep leaves the earlier sweep.csv as it was.
-        assert_eq!(left, ["out.csv.partial", "sweep.csv"], "cosim {}", args[0]);
+        // they are partial (the sweep's: the header, no set having completed).
+        let expected: &[&str] = match args[0] {
+            "simulate" => &["out.csv.partial", "sweep.csv"],
+            _ => &["out.csv.partial", "sweep.csv.partial"],
+        };
+        assert_eq!(left, expected, "cosim {}", args[0]);
         let partial = std::fs::read_to_string(results.join("out.csv.partial")).unwrap();
         assert!(
             partial.starts_with("\"time\""),
             "{}",
             &partial[..partial.len().min(80)]
         );
-        assert_eq!(
-            std::fs::read_to_string(results.join("sweep.csv")).unwrap(),
-            earlier[1].1
-        );
     }
+    let partial = std::fs::read_to_string(results.join("sweep.csv.partial")).unwrap();
+    assert_eq!(
+        partial,
+        "set,m1,error_l1_trial1,error_l1_trial10,error_l1_final,reduction,converged,failure\n"
+    );
 }

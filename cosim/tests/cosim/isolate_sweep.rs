@@ -334,3 +334,44 @@ fn an_isolated_sweep_loads_no_fmu_library_in_its_own_process() {
     let left: Vec<_> = std::fs::read_dir(dir.path().join("tmp")).unwrap().collect();
     assert!(left.is_empty(), "left in TMPDIR: {left:?}");
 }
+
+#[test]
+fn an_in_process_sweep_killed_by_its_fmu_keeps_the_completed_sets_as_partial() {
+    // One worker: set 0 (dq2_0 = 0) completes, then set 1's plant segfaults in trial 1.
+    let dir = tempfile::tempdir().unwrap();
+    let library = compile_stub(&["-DSTUB_CRASH_IN_DOSTEP=0.105", "-DSTUB_ONLY_IF_DQ2_0=0.5"]);
+    let fmu = stub_fmu_with(dir.path(), "Arm.fmu", &stub_arm_description(), &library);
+    let args = ["--friction", "normal", "--step", "0.01", "--trials", "2"];
+    // An earlier sweep's results in the directory: removed when the sets start to run.
+    let out = dir.path().join("out");
+    std::fs::create_dir(&out).unwrap();
+    for file in ["sweep.csv", "sweep.json", "sweep.png"] {
+        std::fs::write(out.join(file), "an earlier sweep\n").unwrap();
+    }
+    let both: Vec<&str> = args
+        .iter()
+        .copied()
+        .chain(["--param", "dq2_0=0,0.5", "--jobs", "1"])
+        .collect();
+    let output = sweep(&fmu, dir.path(), "out", &both);
+    assert_eq!(
+        output.status.signal(),
+        Some(11),
+        "cosim died by the SIGSEGV"
+    );
+    let left: Vec<_> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    assert_eq!(left, ["sweep.csv.partial"]);
+    let partial = std::fs::read_to_string(out.join("sweep.csv.partial")).unwrap();
+    // Set 0's row, as the sweep of set 0 alone writes it.
+    let alone: Vec<&str> = args.iter().copied().chain(["--param", "dq2_0=0"]).collect();
+    let (reference, _) = files(
+        dir.path(),
+        "alone",
+        &sweep(&fmu, dir.path(), "alone", &alone),
+    );
+    assert!(!dir.path().join("alone/sweep.csv.partial").exists());
+    assert_eq!(partial, reference, "header and set 0");
+}
