@@ -108,7 +108,7 @@ impl Manifest {
             path: path.clone(),
             reason,
         };
-        let text = std::fs::read_to_string(&path)
+        let text = atomic_write::read_to_string_capped(&path, atomic_write::MAX_INPUT_FILE_BYTES)
             .map_err(|e| fail(format!("cannot read the sweep manifest: {e}")))?;
         let manifest: Self =
             serde_json::from_str(&text).map_err(|e| fail(format!("malformed manifest: {e}")))?;

@@ -15,7 +15,7 @@ use crate::design::set_values;
 use crate::manifest::{Manifest, SWEEP_JSON};
 use crate::outcome::SweepRow;
 use crate::spec::SweepError;
-use atomic_write::write_atomically;
+use atomic_write::{read_to_string_capped, write_atomically, MAX_INPUT_FILE_BYTES};
 use result_files::number::push_exact;
 use std::path::Path;
 
@@ -94,7 +94,7 @@ pub fn read_sweep_csv(path: &Path, manifest: &Manifest) -> Result<Vec<SweepRow>,
         path: path.to_owned(),
         reason: format!("line {line}: {reason}"),
     };
-    let text = std::fs::read_to_string(path).map_err(|e| SweepError::File {
+    let text = read_to_string_capped(path, MAX_INPUT_FILE_BYTES).map_err(|e| SweepError::File {
         path: path.to_owned(),
         reason: format!("cannot read: {e}"),
     })?;

@@ -101,7 +101,7 @@ impl MemorySlots {
 /// `base.trials()` and `base`'s grid: `base` (the same experiment's `memory.json`) with the
 /// slot's feedforward and trial count. `None` when the file is missing or no slot fits.
 pub fn read_latest(path: &Path, base: &TrialMemory) -> Option<TrialMemory> {
-    let bytes = std::fs::read(path).ok()?;
+    let bytes = atomic_write::read_capped(path, atomic_write::MAX_INPUT_FILE_BYTES).ok()?;
     let (joints, samples) = (base.n_joints(), base.samples());
     let len = slot_len(joints, samples);
     let best = bytes

@@ -13,6 +13,7 @@
 //! where it is, so that a resume can drop it ([`crate::ilc_dir`]).
 
 use super::number::push_exact;
+use atomic_write::{read_capped, MAX_INPUT_FILE_BYTES};
 use controller::TrialMetrics;
 use std::fs::{File, OpenOptions};
 use std::io::{self, Write};
@@ -329,7 +330,7 @@ impl SummaryScan {
 /// is an error naming the file and the line.
 pub fn read_summary(path: &Path, n_joints: usize) -> Result<Vec<SummaryRow>, SummaryError> {
     let name = path.display().to_string();
-    let text = std::fs::read(path).map_err(|source| SummaryError::Read {
+    let text = read_capped(path, MAX_INPUT_FILE_BYTES).map_err(|source| SummaryError::Read {
         path: name.clone(),
         source,
     })?;
@@ -360,7 +361,7 @@ pub fn read_summary(path: &Path, n_joints: usize) -> Result<Vec<SummaryRow>, Sum
 /// produces.
 pub fn scan_summary(path: &Path, columns: &SummaryColumns) -> Result<SummaryScan, SummaryError> {
     let name = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|source| SummaryError::Read {
+    let bytes = read_capped(path, MAX_INPUT_FILE_BYTES).map_err(|source| SummaryError::Read {
         path: name.clone(),
         source,
     })?;

@@ -123,7 +123,8 @@ impl ControllerExport {
             path: template.to_owned(),
             reason,
         };
-        let archive = std::fs::read(template).map_err(|e| bad(format!("cannot read it: {e}")))?;
+        let archive = atomic_write::read_capped(template, atomic_write::MAX_INPUT_FILE_BYTES)
+            .map_err(|e| bad(format!("cannot read it: {e}")))?;
         let mut zip = ZipArchive::new(Cursor::new(archive.as_slice()))
             .map_err(|e| bad(format!("not an FMU (zip archive): {e}")))?;
         let mut xml = Vec::new();
@@ -331,7 +332,8 @@ fn checked_parameter<'a>(
 fn sampled_trajectory(file: &Path, trajectory: &dyn Trajectory) -> Result<Vec<u8>, ExportError> {
     let bad =
         |reason: String| ExportError::Memory(format!("trajectory {}: {reason}", file.display()));
-    let bytes = std::fs::read(file).map_err(|e| bad(format!("cannot read it: {e}")))?;
+    let bytes = atomic_write::read_capped(file, atomic_write::MAX_INPUT_FILE_BYTES)
+        .map_err(|e| bad(format!("cannot read it: {e}")))?;
     let read =
         CsvTrajectory::from_reader(file, bytes.as_slice()).map_err(|e| bad(e.to_string()))?;
     if read.id() != trajectory.id() {

@@ -1,5 +1,6 @@
 //! Bounded input: endless streams (`/dev/zero`) given as `--input`, `--memory`,
-//! `--trajectory` or a `run` system end with an error naming the size limit, and an
+//! `--trajectory` or a `run` system, or as the files of a results directory that `compare`
+//! or `sweep-merge` reads, end with an error naming the size limit, and an
 //! `--input` header with more columns than the limit is refused at once, naming the limit.
 
 use std::path::Path;
@@ -32,6 +33,11 @@ fn endless_streams_end_at_the_size_limit() {
     let dir = tempfile::tempdir().unwrap();
     let fmu = stub_fmu_with(dir.path(), "Stub.fmu", &stub_description(), stub_library());
     let fmu = fmu.to_str().unwrap();
+    let zeros = dir.path().join("zeros");
+    std::fs::create_dir(&zeros).unwrap();
+    for file in ["summary.csv", "sweep.json", "sweep.csv"] {
+        std::os::unix::fs::symlink("/dev/zero", zeros.join(file)).unwrap();
+    }
     for args in [
         &["simulate", fmu, "--input", "/dev/zero"][..],
         &[
@@ -53,6 +59,9 @@ fn endless_streams_end_at_the_size_limit() {
             "r2",
         ][..],
         &["run", "/dev/zero"][..],
+        // Results directories whose files are endless streams.
+        &["compare", "a=zeros"][..],
+        &["sweep-merge", "zeros", "--out", "merged"][..],
     ] {
         let (status, stderr) = cosim(args, dir.path());
         assert_eq!(status, Some(1), "cosim {args:?}: {stderr}");
