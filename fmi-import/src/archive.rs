@@ -56,8 +56,16 @@ pub fn unpack(path: &Path, limits: &ArchiveLimits) -> Result<UnpackedDir> {
         path: path.to_owned(),
         source,
     };
+    // Looked at before opening: opening a FIFO waits for a writer.
+    let metadata = std::fs::metadata(path).map_err(io_error)?;
+    if !metadata.is_file() {
+        // A device (/dev/zero), FIFO or directory: a zip archive is read from its end.
+        return Err(ImportError::NotAFile {
+            path: path.to_owned(),
+        });
+    }
     let file = File::open(path).map_err(io_error)?;
-    if file.metadata().map_err(io_error)?.len() == 0 {
+    if metadata.len() == 0 {
         return Err(ImportError::EmptyFile {
             path: path.to_owned(),
         });

@@ -18,6 +18,12 @@ pub enum ImportError {
         /// The operating system's error.
         source: std::io::Error,
     },
+    /// The archive's path names no regular file (a device, FIFO or directory).
+    #[error("{path} is not a regular file (a device, FIFO or directory), so not a zip archive")]
+    NotAFile {
+        /// The path.
+        path: PathBuf,
+    },
     /// The `.fmu` file has no content.
     #[error("FMU {path} is an empty file, not a zip archive")]
     EmptyFile {

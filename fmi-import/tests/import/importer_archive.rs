@@ -1,6 +1,7 @@
 //! Bad `.fmu` archives (issue 7's catalogue): each is rejected with an error naming the problem.
 
 use fmi_import::{ArchiveLimits, Fmu, ImportError};
+use std::path::Path;
 use test_support::stub::*;
 use test_support::*;
 
@@ -25,6 +26,23 @@ fn an_empty_file_is_rejected_as_empty() {
     let error = open_err(&path);
     assert!(matches!(error, ImportError::EmptyFile { .. }), "{error}");
     assert_mentions(&error, &["empty.fmu", "empty file"]);
+}
+
+#[test]
+fn a_device_fifo_or_directory_is_refused_without_reading_or_waiting() {
+    let dir = tempfile::tempdir().unwrap();
+    let fifo = dir.path().join("fifo.fmu");
+    let made = std::process::Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap();
+    assert!(made.success());
+    // Opening the FIFO would wait for a writer forever; /dev/zero would read for ever.
+    for path in [Path::new("/dev/zero"), &fifo, dir.path()] {
+        let error = open_err(path);
+        assert!(matches!(error, ImportError::NotAFile { .. }), "{error}");
+        assert_mentions(&error, &["is not a regular file", "not a zip archive"]);
+    }
 }
 
 #[test]
