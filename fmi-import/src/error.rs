@@ -364,6 +364,19 @@ pub enum ImportError {
         /// The instance it was used with.
         instance: String,
     },
+    /// `fmi2SerializedFMUstateSize` reported more bytes than the importer accepts.
+    #[error(
+        "fmi2SerializedFMUstateSize on instance '{instance}' reported {size} bytes, more than \
+         the limit of {limit} bytes of a serialized FMU state"
+    )]
+    StateTooLarge {
+        /// The instance name.
+        instance: String,
+        /// The size the FMU reported.
+        size: usize,
+        /// The limit.
+        limit: usize,
+    },
     /// The FMU returned a NULL pointer where it must return data.
     #[error("{function} on instance '{instance}' returned a NULL {what}")]
     NullFromFmu {

@@ -61,7 +61,9 @@ pub use elf::{read_library, LibraryImage};
 pub use error::{ImportError, Result};
 pub use fmu::{inspect, Fmu, Inspection, OpenOptions};
 pub use in_call::EXIT_IN_FMI_CALL;
-pub use instance::{Instance, InstanceOptions, InstanceState, StatusKind};
+pub use instance::{
+    Instance, InstanceOptions, InstanceState, StatusKind, MAX_SERIALIZED_STATE_BYTES,
+};
 pub use library::{FMI2_CS_FUNCTIONS, PLATFORM};
 pub mod raw;
 pub use logger::{LogHook, LogMessage, LOG_TARGET, RECENT_LOG_CAPACITY};

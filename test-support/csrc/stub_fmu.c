@@ -15,6 +15,7 @@
  * -DSTUB_CONSTRUCTOR_FILE='"/path"' adds a library constructor that writes that file (to show
  * that a tool which must not run the FMU's code does not load the library), and
  * -DSTUB_CONSTRUCTOR_CRASH one that raises SIGSEGV (in whatever process loads the library).
+ * -DSTUB_HUGE_STATE_SIZE makes fmi2SerializedFMUstateSize report SIZE_MAX bytes.
  * Misbehaviour after a sound start: -DSTUB_X_OUTPUT='expr' makes fmi2GetReal report expr
  * (of s and x) as x, -DSTUB_GETREAL_NO_WRITE makes it return fmi2OK without writing,
  * -DSTUB_TERMINATE_ERROR makes fmi2Terminate fail, -DSTUB_EXIT_IN_DOSTEP=T calls exit(0) in
@@ -379,7 +380,11 @@ EXPORT fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *state) {
 #ifndef OMIT_fmi2SerializedFMUstateSize
 EXPORT fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate state, size_t *size) {
     (void)c, (void)state;
+#ifdef STUB_HUGE_STATE_SIZE
+    *size = (size_t)-1;
+#else
     *size = 8 + sizeof(StubData);
+#endif
     return fmi2OK;
 }
 #endif

@@ -3,6 +3,10 @@
 
 use super::*;
 
+/// The largest serialized FMU state [`Instance::serialize_fmu_state`] accepts: 1 GiB. A size
+/// above it from `fmi2SerializedFMUstateSize` is an error, not an allocation.
+pub const MAX_SERIALIZED_STATE_BYTES: usize = 1 << 30;
+
 impl Instance {
     pub(super) fn require_capability(
         &self,
@@ -144,6 +148,14 @@ impl Instance {
         self.call("fmi2SerializedFMUstateSize", |f, c| unsafe {
             (f.serialized_fmu_state_size)(c, handle, &mut size)
         })?;
+        // The size is the FMU's word: checked before anything is allocated for it.
+        if size > MAX_SERIALIZED_STATE_BYTES {
+            return Err(ImportError::StateTooLarge {
+                instance: self.name.clone(),
+                size,
+                limit: MAX_SERIALIZED_STATE_BYTES,
+            });
+        }
         let mut bytes = vec![0u8; size];
         self.call("fmi2SerializeFMUstate", |f, c| unsafe {
             (f.serialize_fmu_state)(c, handle, bytes.as_mut_ptr().cast(), size)

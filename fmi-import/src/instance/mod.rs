@@ -30,6 +30,7 @@ mod lifecycle;
 mod status_queries;
 mod values;
 
+pub use fmu_state::MAX_SERIALIZED_STATE_BYTES;
 pub use status_queries::StatusKind;
 
 extern "C" {

@@ -504,6 +504,31 @@ fn fmu_states_round_trip_and_are_freed() {
 }
 
 #[test]
+fn a_serialized_state_size_over_the_limit_is_refused_before_allocating() {
+    let dir = tempfile::tempdir().unwrap();
+    let library = compile_stub(&["-DSTUB_HUGE_STATE_SIZE"]);
+    let path = stub_fmu_with(dir.path(), "Huge.fmu", &stub_description(), &library);
+    let fmu = Fmu::open(path).unwrap();
+    let mut a = initialized(&fmu, "a", "normal", 1.0);
+    let state = a.get_fmu_state().unwrap();
+    // SIZE_MAX bytes: allocating them aborted the process.
+    let error = a.serialize_fmu_state(&state).unwrap_err();
+    assert!(
+        matches!(error, ImportError::StateTooLarge { .. }),
+        "{error}"
+    );
+    assert_mentions(
+        &error,
+        &[
+            &format!("reported {} bytes", usize::MAX),
+            &format!("limit of {} bytes", fmi_import::MAX_SERIALIZED_STATE_BYTES),
+        ],
+    );
+    // The instance is still usable.
+    a.do_step(0.0, 0.01, false).unwrap();
+}
+
+#[test]
 fn instances_run_in_parallel_threads() {
     let (_dir, fmu) = open_stub();
     let handles: Vec<_> = [1.0, 2.0, 3.0, 4.0]
