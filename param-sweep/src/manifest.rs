@@ -212,5 +212,20 @@ mod tests {
             err.contains("sweep.json") && err.contains("sets is 5, but the spec defines 4"),
             "{err}"
         );
+        // The shard is outside the hash too: checked as `--shard` is.
+        for (k, count) in [(0, 3), (4, 3), (1, 0)] {
+            m.write(dir.path()).unwrap();
+            let text = std::fs::read_to_string(&path).unwrap();
+            let edited = text
+                .replace("\"k\": 2", &format!("\"k\": {k}"))
+                .replace("\"count\": 3", &format!("\"count\": {count}"));
+            assert_ne!(edited, text);
+            std::fs::write(&path, edited).unwrap();
+            let err = Manifest::read(dir.path()).unwrap_err().to_string();
+            assert!(
+                err.contains("malformed manifest") && err.contains("1 ≤ K ≤ N"),
+                "{k}/{count}: {err}"
+            );
+        }
     }
 }

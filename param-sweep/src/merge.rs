@@ -5,6 +5,7 @@ use crate::outcome::SweepRow;
 use crate::results::{read_results, write_results};
 use crate::shard::Shard;
 use crate::spec::SweepError;
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// Reads the shard directories `dirs` and writes the whole sweep to `out` (table,
@@ -25,7 +26,8 @@ pub fn merge_shards(
         .collect::<Result<Vec<_>, _>>()?;
     let first = shards[0].0.clone();
     let count = first.shard.count;
-    let mut seen: Vec<Option<&PathBuf>> = vec![None; count as usize];
+    // By K: a manifest's N is the user's word (it may be 10^18), so nothing is sized by it.
+    let mut seen: BTreeMap<u64, &PathBuf> = BTreeMap::new();
     for (dir, (manifest, _)) in dirs.iter().zip(&shards) {
         if manifest.spec_hash != first.spec_hash {
             return Err(SweepError::Merge(format!(
@@ -45,8 +47,7 @@ pub fn merge_shards(
                 first.shard
             )));
         }
-        let slot = &mut seen[manifest.shard.k as usize - 1];
-        if let Some(other) = slot {
+        if let Some(other) = seen.insert(manifest.shard.k, dir) {
             return Err(SweepError::Merge(format!(
                 "shard {} is given twice: {} and {}",
                 manifest.shard,
@@ -54,13 +55,18 @@ pub fn merge_shards(
                 dir.display()
             )));
         }
-        *slot = Some(dir);
     }
-    let missing: Vec<String> = (1..=count)
-        .filter(|k| seen[*k as usize - 1].is_none())
-        .map(|k| format!("{k}/{count}"))
-        .collect();
-    if !missing.is_empty() {
+    let absent = count - seen.len() as u64;
+    if absent > 0 {
+        const LISTED: usize = 10;
+        let mut missing: Vec<String> = (1..=count)
+            .filter(|k| !seen.contains_key(k))
+            .take(LISTED)
+            .map(|k| format!("{k}/{count}"))
+            .collect();
+        if absent > LISTED as u64 {
+            missing.push(format!("and {} more", absent - LISTED as u64));
+        }
         return Err(SweepError::Merge(format!(
             "shard(s) {} missing",
             missing.join(", ")

@@ -6,8 +6,10 @@ use std::fmt;
 use std::str::FromStr;
 
 /// Shard `k` of `count` (1 ≤ k ≤ count): the sets whose index i has i mod count = k − 1
-/// (round robin). Shard 1/1 is the whole sweep.
+/// (round robin). Shard 1/1 is the whole sweep. Read from a manifest, it is checked as
+/// [`Shard::new`] checks it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(try_from = "ShardFields")]
 pub struct Shard {
     /// K, 1-based.
     pub k: u64,
@@ -38,6 +40,21 @@ impl Shard {
     /// The indices of this shard's sets among `sets` sets, ascending.
     pub fn indices(&self, sets: u64) -> impl Iterator<Item = u64> {
         (self.k - 1..sets).step_by(self.count as usize)
+    }
+}
+
+/// A shard as a manifest holds it, before [`Shard::new`]'s check.
+#[derive(Deserialize)]
+struct ShardFields {
+    k: u64,
+    count: u64,
+}
+
+impl TryFrom<ShardFields> for Shard {
+    type Error = String;
+
+    fn try_from(fields: ShardFields) -> Result<Self, String> {
+        Shard::new(fields.k, fields.count).map_err(|e| e.to_string())
     }
 }
 

@@ -237,7 +237,8 @@ impl SweepPlan {
         host: &dyn SetHost,
     ) -> SetOutcome {
         let values = self.values(index);
-        let mut error_l1 = Vec::with_capacity(self.spec.trials as usize);
+        // Grown as trials complete: `--trials` is the user's word (10^15 is accepted).
+        let mut error_l1 = Vec::new();
         let failure = self
             .try_run_set(plant, laws, index, &values, host, &mut error_l1)
             .err()

@@ -34,7 +34,7 @@ fn ilc(fmu: &Path, out: &Path, memory: Option<&Path>) -> Command {
 }
 
 /// Sends `signal` (a `kill` option such as `-INT`) to `child`.
-fn signal(child: &Child, signal: &str) {
+pub(crate) fn signal(child: &Child, signal: &str) {
     let status = Command::new("kill")
         .args([signal, &child.id().to_string()])
         .status()

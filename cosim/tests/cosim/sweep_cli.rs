@@ -441,3 +441,78 @@ fn a_sweep_whose_every_set_fails_is_an_error_with_the_reasons_written() {
     // The earlier sweep's plot does not stay beside the new table.
     assert!(!Path::new(out).join("sweep.png").exists());
 }
+
+#[test]
+fn a_shard_count_edited_to_10_to_the_18_is_merged_without_sizing_anything_by_it() {
+    let Some(fmu) = fmu("a_shard_count_edited_to_10_to_the_18") else {
+        return;
+    };
+    let tmp = tempfile::tempdir().unwrap();
+    let shard = tmp.path().join("s1");
+    let merged = tmp.path().join("merged");
+    let (shard, merged) = (shard.to_str().unwrap(), merged.to_str().unwrap());
+    // One set: shard 1 of any N holds exactly set 0, so the edited manifest is consistent.
+    ok(&[
+        "sweep",
+        "--fmu",
+        fmu.to_str().unwrap(),
+        "--param",
+        "m1=6",
+        "--trials",
+        "1",
+        "--out",
+        shard,
+    ]);
+    let manifest = Path::new(shard).join("sweep.json");
+    let text = read(&manifest);
+    let edited = text.replace("\"count\": 1", "\"count\": 1000000000000000000");
+    assert_ne!(edited, text);
+    std::fs::write(&manifest, edited).unwrap();
+    // It allocated a slot per shard (8 · 10^18 bytes: an abort).
+    let err = fails(&["sweep-merge", shard, "--out", merged]);
+    assert!(
+        err.contains(
+            "shard(s) 2/1000000000000000000, 3/1000000000000000000, 4/1000000000000000000"
+        ) && err.contains("11/1000000000000000000, and 999999999999999989 more missing"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_sweep_of_10_to_the_15_trials_runs_until_stopped() {
+    let Some(fmu) = fmu("a_sweep_of_10_to_the_15_trials_runs_until_stopped") else {
+        return;
+    };
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("out");
+    // It reserved room for every trial's error_l1 up front (8 · 10^15 bytes: an abort).
+    let mut child = Command::new(env!("CARGO_BIN_EXE_cosim"))
+        .args([
+            "sweep",
+            "--param",
+            "m1=6",
+            "--trials",
+            "1000000000000000",
+            "--fmu",
+        ])
+        .arg(&fmu)
+        .arg("--out")
+        .arg(&out)
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let started = std::time::Instant::now();
+    while !out.join("sweep.csv.partial").exists() {
+        assert!(
+            started.elapsed() < Duration::from_secs(60),
+            "no sweep started"
+        );
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    std::thread::sleep(Duration::from_millis(300));
+    assert!(child.try_wait().unwrap().is_none(), "the sweep ended early");
+    crate::ilc_resume::signal(&child, "-TERM");
+    let output = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(130), "{stderr}");
+}
