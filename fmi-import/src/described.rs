@@ -61,12 +61,7 @@ impl Described {
                 Ok(position)
             })
             .collect::<Result<Vec<_>>>()?;
-        Ok(VariableRefs::new(
-            &self.index,
-            &self.description,
-            value_type,
-            positions,
-        ))
+        Ok(self.refs_at(value_type, positions))
     }
 
     /// Like [`Described::refs`], from value references; errors name references that no
@@ -83,12 +78,12 @@ impl Described {
                     .position_of_reference(&self.description, value_type, vr)
             })
             .collect::<Result<Vec<_>>>()?;
-        Ok(VariableRefs::new(
-            &self.index,
-            &self.description,
-            value_type,
-            positions,
-        ))
+        Ok(self.refs_at(value_type, positions))
+    }
+
+    /// The [`VariableRefs`] of the variables at `positions`, all of base type `value_type`.
+    fn refs_at(&self, value_type: ValueType, positions: Vec<usize>) -> VariableRefs {
+        VariableRefs::new(&self.index, &self.description, value_type, positions)
     }
 
     /// Parses a `NAME=VALUE` assignment of a parameter or input, as given on a command line:

@@ -83,20 +83,20 @@ fn an_isolated_sweep_equals_the_in_process_sweep() {
     assert!(left.is_empty(), "left in TMPDIR: {left:?}");
 }
 
-#[test]
-fn a_set_whose_fmu_crashes_fails_alone() {
-    // The Stub arm (q'' = tau) that segfaults in fmi2DoStep past t = 0.1, but only in the
-    // instance whose dq2_0 is 0.5: the second of the sets dq2_0 = 0, 0.5.
+/// The sweep of the sets dq2_0 = 0, 0.5 (`args`, `--jobs 2`) on the Stub arm compiled with
+/// `defines`, which segfaults in set 1 only: asserts that in process the crash takes the
+/// whole sweep down, and that isolated, set 0 completes with what the in-process sweep of
+/// set 0 alone computes, leaving no worker and nothing in TMPDIR. Returns the isolated
+/// sweep.csv.
+fn sweep_crashing_in_set_1(defines: &[&str], args: &[&str]) -> String {
     let dir = tempfile::tempdir().unwrap();
-    let library = compile_stub(&["-DSTUB_CRASH_IN_DOSTEP=0.105", "-DSTUB_ONLY_IF_DQ2_0=0.5"]);
+    let library = compile_stub(defines);
     let fmu = stub_fmu_with(dir.path(), "Arm.fmu", &stub_arm_description(), &library);
-    let args = ["--friction", "normal", "--step", "0.01", "--trials", "2"];
     let both: Vec<&str> = args
         .iter()
         .copied()
         .chain(["--param", "dq2_0=0,0.5", "--jobs", "2"])
         .collect();
-    // In process the crash takes the whole sweep down.
     let output = sweep(&fmu, dir.path(), "in", &both);
     assert_eq!(
         output.status.signal(),
@@ -112,15 +112,6 @@ fn a_set_whose_fmu_crashes_fails_alone() {
         "iso",
         &sweep(&fmu, dir.path(), "iso", &isolated),
     );
-    let failure = cell(&csv, 1, "failure");
-    assert!(
-        failure.contains("of trial 1")
-            && failure.contains("Arm.fmu died in fmi2DoStep (t = 0.1)")
-            && failure.contains("killed by signal 11 (SIGSEGV)"),
-        "{csv}"
-    );
-    assert_eq!(cell(&csv, 1, "error_l1_final"), "", "{csv}");
-    // Set 0 completed, with what the in-process sweep of set 0 alone computes.
     let alone: Vec<&str> = args.iter().copied().chain(["--param", "dq2_0=0"]).collect();
     let (reference, _) = files(
         dir.path(),
@@ -133,6 +124,25 @@ fn a_set_whose_fmu_crashes_fails_alone() {
     assert!(left.is_empty(), "left in TMPDIR: {left:?}");
     let workers = processes_mentioning(&dir.path().display().to_string());
     assert!(workers.is_empty(), "workers left: {workers:?}");
+    csv
+}
+
+#[test]
+fn a_set_whose_fmu_crashes_fails_alone() {
+    // The Stub arm (q'' = tau) that segfaults in fmi2DoStep past t = 0.1, but only in the
+    // instance whose dq2_0 is 0.5: the second of the sets.
+    let csv = sweep_crashing_in_set_1(
+        &["-DSTUB_CRASH_IN_DOSTEP=0.105", "-DSTUB_ONLY_IF_DQ2_0=0.5"],
+        &["--friction", "normal", "--step", "0.01", "--trials", "2"],
+    );
+    let failure = cell(&csv, 1, "failure");
+    assert!(
+        failure.contains("of trial 1")
+            && failure.contains("Arm.fmu died in fmi2DoStep (t = 0.1)")
+            && failure.contains("killed by signal 11 (SIGSEGV)"),
+        "{csv}"
+    );
+    assert_eq!(cell(&csv, 1, "error_l1_final"), "", "{csv}");
 }
 
 #[test]
@@ -226,43 +236,22 @@ fn a_set_whose_model_crashes_fails_alone() {
     // The Stub arm that segfaults in fmi2DoStep past t = 0.1 from the second instance its
     // process makes, and only with dq2_0 = 0.5: isolated, that is the model instance of set
     // 1's second linearisation (after trial 2); a plant's worker makes one instance only.
-    let dir = tempfile::tempdir().unwrap();
-    let library = compile_stub(&[
-        "-DSTUB_CRASH_IN_DOSTEP=0.105",
-        "-DSTUB_FROM_INSTANCE=2",
-        "-DSTUB_ONLY_IF_DQ2_0=0.5",
-    ]);
-    let fmu = stub_fmu_with(dir.path(), "Arm.fmu", &stub_arm_description(), &library);
-    let args = [
-        "--law",
-        "norm-optimal",
-        "--friction",
-        "normal",
-        "--step",
-        "0.01",
-        "--trials",
-        "3",
-    ];
-    let both: Vec<&str> = args
-        .iter()
-        .copied()
-        .chain(["--param", "dq2_0=0,0.5", "--jobs", "2"])
-        .collect();
-    // In process the model's crash takes the whole sweep down.
-    let output = sweep(&fmu, dir.path(), "in", &both);
-    assert_eq!(
-        output.status.signal(),
-        Some(11),
-        "cosim died by the FMU's SIGSEGV"
-    );
-    for entry in std::fs::read_dir(dir.path().join("tmp")).unwrap() {
-        std::fs::remove_dir_all(entry.unwrap().path()).unwrap();
-    }
-    let isolated: Vec<&str> = both.iter().copied().chain(["--isolate"]).collect();
-    let (csv, _) = files(
-        dir.path(),
-        "iso",
-        &sweep(&fmu, dir.path(), "iso", &isolated),
+    let csv = sweep_crashing_in_set_1(
+        &[
+            "-DSTUB_CRASH_IN_DOSTEP=0.105",
+            "-DSTUB_FROM_INSTANCE=2",
+            "-DSTUB_ONLY_IF_DQ2_0=0.5",
+        ],
+        &[
+            "--law",
+            "norm-optimal",
+            "--friction",
+            "normal",
+            "--step",
+            "0.01",
+            "--trials",
+            "3",
+        ],
     );
     let failure = cell(&csv, 1, "failure");
     assert!(
@@ -270,18 +259,6 @@ fn a_set_whose_model_crashes_fails_alone() {
             && failure.contains("killed by signal 11 (SIGSEGV)"),
         "{csv}"
     );
-    // Set 0 completed, with what the in-process sweep of set 0 alone computes.
-    let alone: Vec<&str> = args.iter().copied().chain(["--param", "dq2_0=0"]).collect();
-    let (reference, _) = files(
-        dir.path(),
-        "alone",
-        &sweep(&fmu, dir.path(), "alone", &alone),
-    );
-    assert_eq!(csv.lines().nth(1), reference.lines().nth(1), "{csv}");
-    let left: Vec<_> = std::fs::read_dir(dir.path().join("tmp")).unwrap().collect();
-    assert!(left.is_empty(), "left in TMPDIR: {left:?}");
-    let workers = processes_mentioning(&dir.path().display().to_string());
-    assert!(workers.is_empty(), "workers left: {workers:?}");
 }
 
 #[test]
