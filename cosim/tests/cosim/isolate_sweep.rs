@@ -37,12 +37,37 @@ fn files(dir: &Path, out: &str, output: &Output) -> (String, String) {
     (read("sweep.csv"), read("sweep.json"))
 }
 
+/// Asserts that the sweep died by a SIGSEGV (its FMU's, in its own process).
+fn assert_killed_by_segv(output: &Output) {
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(
+        output.status.signal(),
+        Some(11),
+        "not killed by SIGSEGV: {stderr}"
+    );
+}
+
 /// The cells of a sweep.csv row by column name.
 fn cell<'a>(csv: &'a str, row: usize, column: &str) -> &'a str {
     let mut lines = csv.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     let j = header.iter().position(|h| *h == column).unwrap();
     lines.nth(row).unwrap().split(',').nth(j).unwrap_or("")
+}
+
+/// Runs the sweep `args` on `fmu` in process and with `--isolate --call-timeout 30`, asserts
+/// that both write the same sweep.csv and sweep.json, and returns the isolated ones.
+fn isolated_equals_in_process(fmu: &Path, dir: &Path, args: &[&str]) -> (String, String) {
+    let in_process = files(dir, "in", &sweep(fmu, dir, "in", args));
+    let isolated: Vec<&str> = args
+        .iter()
+        .copied()
+        .chain(["--isolate", "--call-timeout", "30"])
+        .collect();
+    let iso = files(dir, "iso", &sweep(fmu, dir, "iso", &isolated));
+    assert_eq!(iso.0, in_process.0, "sweep.csv differs");
+    assert_eq!(iso.1, in_process.1, "sweep.json differs");
+    iso
 }
 
 #[test]
@@ -53,19 +78,7 @@ fn an_isolated_sweep_equals_the_in_process_sweep() {
     let dir = tempfile::tempdir().unwrap();
     // m1 = -1 is refused by the plant at initialization: a failed set, recorded alike.
     let args = ["--param", "m1=-1,5,6", "--trials", "3", "--jobs", "2"];
-    let in_process = files(dir.path(), "in", &sweep(&fmu, dir.path(), "in", &args));
-    let isolated: Vec<&str> = args
-        .iter()
-        .copied()
-        .chain(["--isolate", "--call-timeout", "30"])
-        .collect();
-    let iso = files(
-        dir.path(),
-        "iso",
-        &sweep(&fmu, dir.path(), "iso", &isolated),
-    );
-    assert_eq!(iso.0, in_process.0, "sweep.csv differs");
-    assert_eq!(iso.1, in_process.1, "sweep.json differs");
+    let iso = isolated_equals_in_process(&fmu, dir.path(), &args);
     let refused = cell(&iso.0, 0, "failure");
     assert!(
         refused.contains("instance 'set0'") && refused.contains("m1 = -1: must be positive"),
@@ -97,12 +110,7 @@ fn sweep_crashing_in_set_1(defines: &[&str], args: &[&str]) -> String {
         .copied()
         .chain(["--param", "dq2_0=0,0.5", "--jobs", "2"])
         .collect();
-    let output = sweep(&fmu, dir.path(), "in", &both);
-    assert_eq!(
-        output.status.signal(),
-        Some(11),
-        "cosim died by the FMU's SIGSEGV"
-    );
+    assert_killed_by_segv(&sweep(&fmu, dir.path(), "in", &both));
     for entry in std::fs::read_dir(dir.path().join("tmp")).unwrap() {
         std::fs::remove_dir_all(entry.unwrap().path()).unwrap();
     }
@@ -206,19 +214,7 @@ fn an_isolated_norm_optimal_sweep_equals_the_in_process_sweep() {
         "--jobs",
         "2",
     ];
-    let in_process = files(dir.path(), "in", &sweep(&fmu, dir.path(), "in", &args));
-    let isolated: Vec<&str> = args
-        .iter()
-        .copied()
-        .chain(["--isolate", "--call-timeout", "30"])
-        .collect();
-    let iso = files(
-        dir.path(),
-        "iso",
-        &sweep(&fmu, dir.path(), "iso", &isolated),
-    );
-    assert_eq!(iso.0, in_process.0, "sweep.csv differs");
-    assert_eq!(iso.1, in_process.1, "sweep.json differs");
+    let iso = isolated_equals_in_process(&fmu, dir.path(), &args);
     for row in 0..2 {
         assert_eq!(cell(&iso.0, row, "failure"), "", "{}", iso.0);
         // The model's G is used: norm-optimal ILC cuts the error by orders of magnitude in
@@ -277,13 +273,7 @@ fn an_isolated_sweep_loads_no_fmu_library_in_its_own_process() {
         "--param",
         "dq2_0=0,0.5",
     ];
-    let output = sweep(&fmu, dir.path(), "in", &args);
-    assert_eq!(
-        output.status.signal(),
-        Some(11),
-        "in process, cosim dies: {}",
-        String::from_utf8_lossy(&output.stderr)
-    );
+    assert_killed_by_segv(&sweep(&fmu, dir.path(), "in", &args));
     for entry in std::fs::read_dir(dir.path().join("tmp")).unwrap() {
         std::fs::remove_dir_all(entry.unwrap().path()).unwrap();
     }
@@ -330,12 +320,7 @@ fn an_in_process_sweep_killed_by_its_fmu_keeps_the_completed_sets_as_partial() {
         .copied()
         .chain(["--param", "dq2_0=0,0.5", "--jobs", "1"])
         .collect();
-    let output = sweep(&fmu, dir.path(), "out", &both);
-    assert_eq!(
-        output.status.signal(),
-        Some(11),
-        "cosim died by the SIGSEGV"
-    );
+    assert_killed_by_segv(&sweep(&fmu, dir.path(), "out", &both));
     let left: Vec<_> = std::fs::read_dir(&out)
         .unwrap()
         .map(|e| e.unwrap().file_name().into_string().unwrap())
