@@ -19,7 +19,8 @@
  * Misbehaviour after a sound start: -DSTUB_X_OUTPUT='expr' makes fmi2GetReal report expr
  * (of s and x) as x, -DSTUB_GETREAL_NO_WRITE makes it return fmi2OK without writing,
  * -DSTUB_TERMINATE_ERROR makes fmi2Terminate fail, -DSTUB_EXIT_IN_DOSTEP=T calls exit(0) in
- * the first fmi2DoStep that ends after t = T, -DSTUB_CRASH_IN_DOSTEP=T writes through a NULL
+ * the first fmi2DoStep that ends after t = T (-DSTUB_UNDERSCORE_EXIT_IN_DOSTEP=T: _exit(0),
+ * which runs no at-exit hook), -DSTUB_CRASH_IN_DOSTEP=T writes through a NULL
  * pointer there instead (SIGSEGV), -DSTUB_HANG_IN_DOSTEP=T never returns from it (it waits
  * for a signal), -DSTUB_FREE_ABORT aborts in fmi2FreeInstance. -DSTUB_FROM_RUN=N makes the
  * three DoStep switches act only from the N-th run on (a run starts with each fmi2DoStep from
@@ -477,6 +478,9 @@ EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolea
     (void)misbehave;
 #ifdef STUB_EXIT_IN_DOSTEP
     if (misbehave && t + h > STUB_EXIT_IN_DOSTEP) exit(0);
+#endif
+#ifdef STUB_UNDERSCORE_EXIT_IN_DOSTEP
+    if (misbehave && t + h > STUB_UNDERSCORE_EXIT_IN_DOSTEP) _exit(0);
 #endif
 #ifdef STUB_CRASH_IN_DOSTEP
     if (misbehave && t + h > STUB_CRASH_IN_DOSTEP)

@@ -192,3 +192,35 @@ fn an_abort_in_free_instance_after_a_complete_isolated_run_keeps_the_results() {
     let left: Vec<_> = std::fs::read_dir(dir.path().join("tmp")).unwrap().collect();
     assert!(left.is_empty(), "left in TMPDIR: {left:?}");
 }
+
+#[test]
+fn an_fmu_that_ends_its_process_without_at_exit_hooks_is_caught_only_isolated() {
+    // _exit(0) inside fmi2DoStep runs no at-exit hook: in process nothing can tell the
+    // exit from the FMU's, and cosim ends with status 0 (the importer's hook turns exit(0)
+    // into 70, H12). What the run computed is still only in out.csv.partial, so the result
+    // is not presented as complete; isolated, the worker's status 0 in mid-call is a death.
+    let dir = tempfile::tempdir().unwrap();
+    let library = compile_stub(&["-DSTUB_UNDERSCORE_EXIT_IN_DOSTEP=0.055"]);
+    let fmu = stub_fmu_with(dir.path(), "Exit.fmu", &stub_description(), &library);
+    let (status, stderr) = simulate(&fmu, dir.path(), "out.csv", &[]);
+    assert_eq!(status, Some(0), "{stderr}");
+    assert!(!dir.path().join("out.csv").exists());
+    let partial = std::fs::read_to_string(dir.path().join("out.csv.partial")).unwrap();
+    assert_eq!(
+        partial.lines().count(),
+        7,
+        "header and t = 0 … 0.05: {partial}"
+    );
+
+    let (status, stderr) = simulate(&fmu, dir.path(), "iso.csv", &["--isolate"]);
+    assert_eq!(status, Some(1), "{stderr}");
+    assert!(
+        stderr.contains("the rows computed so far are in iso.csv.partial")
+            && stderr.contains("Exit.fmu died in fmi2DoStep (t = 0.05)")
+            && stderr.contains("(exit status 0)"),
+        "{stderr}"
+    );
+    assert!(!dir.path().join("iso.csv").exists());
+    let partial = std::fs::read_to_string(dir.path().join("iso.csv.partial")).unwrap();
+    assert_eq!(partial.lines().count(), 7, "{partial}");
+}
