@@ -10,7 +10,10 @@ pub struct SetOutcome {
     pub values: Vec<f64>,
     /// error_l1 of each completed trial (trial 1 first).
     pub error_l1: Vec<f64>,
-    /// Why the set stopped before its last trial (set-up or a failed trial), if it did.
+    /// Whether every trial of the set completed.
+    pub all_trials: bool,
+    /// Why the set failed, if it did: before its last trial (set-up or a failed trial), or
+    /// after it, in ending the plant (then `all_trials` holds, and its results are kept).
     pub failure: Option<String>,
 }
 
@@ -29,9 +32,10 @@ pub struct SweepRow {
     pub error_l1_final: Option<f64>,
     /// error_l1(final) / error_l1(1), if every trial completed.
     pub reduction: Option<f64>,
-    /// See [`converged`]; false for a failed set.
+    /// See [`converged`]; false for a set whose trials did not all complete.
     pub converged: bool,
-    /// Empty when every trial completed, else why the set failed.
+    /// Empty when the set completed, else why it failed (after all its trials when
+    /// `error_l1_final` is there).
     pub failure: String,
 }
 
@@ -58,7 +62,7 @@ impl SweepRow {
     /// The row of `outcome`, with `ratio` the convergence threshold.
     pub fn new(outcome: &SetOutcome, ratio: f64) -> Self {
         let e = &outcome.error_l1;
-        let complete = outcome.failure.is_none();
+        let complete = outcome.all_trials;
         let last = e.last().copied().filter(|_| complete);
         Self {
             set: outcome.index,
@@ -110,6 +114,7 @@ mod tests {
             index: 4,
             values: vec![1.5],
             error_l1: errors,
+            all_trials: true,
             failure: None,
         };
         let row = SweepRow::new(&outcome, 0.1);
@@ -118,6 +123,12 @@ mod tests {
         assert_eq!(row.error_l1_final, Some(1.0 / 12.0));
         assert_eq!(row.reduction, Some(1.0 / 12.0));
         assert!(row.converged && row.failure.is_empty());
+        // All trials, then ending the plant failed: the results are kept.
+        outcome.failure = Some("fmi2Terminate failed".into());
+        let row = SweepRow::new(&outcome, 0.1);
+        assert_eq!(row.error_l1_final, Some(1.0 / 12.0));
+        assert!(row.converged && row.failure == "fmi2Terminate failed");
+        outcome.all_trials = false;
         outcome.failure = Some("do_step failed".into());
         let row = SweepRow::new(&outcome, 0.1);
         assert_eq!(

@@ -219,7 +219,8 @@ pub fn run(args: &SweepArgs, laws: &Laws) -> anyhow::Result<()> {
     eprintln!("sweep: {:.1} s in all", started.elapsed().as_secs_f64());
     let failed = SweepSummary::failed(&rows);
     match failed.first() {
-        // Nothing was computed: an error, with the table of reasons written all the same.
+        // Every set failed (most before their trials, some perhaps only in ending the plant
+        // after them): an error, with the table and its reasons written all the same.
         Some(first) if failed.len() == rows.len() => Err(anyhow::anyhow!(
             "every set failed (set {}: {}); the reasons are in {}",
             first.set,

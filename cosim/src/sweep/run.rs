@@ -246,6 +246,7 @@ impl SweepPlan {
         SetOutcome {
             index,
             values,
+            all_trials: error_l1.len() as u64 == self.spec.trials,
             error_l1,
             failure,
         }

@@ -47,12 +47,18 @@ fn assert_killed_by_segv(output: &Output) {
     );
 }
 
-/// The cells of a sweep.csv row by column name.
-fn cell<'a>(csv: &'a str, row: usize, column: &str) -> &'a str {
-    let mut lines = csv.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let j = header.iter().position(|h| *h == column).unwrap();
-    lines.nth(row).unwrap().split(',').nth(j).unwrap_or("")
+/// The cell of a sweep.csv's data row `row` in `column` (read as CSV: a failure's text may
+/// hold commas and quotes).
+fn cell(csv: &str, row: usize, column: &str) -> String {
+    let mut reader = csv::Reader::from_reader(csv.as_bytes());
+    let j = reader
+        .headers()
+        .unwrap()
+        .iter()
+        .position(|h| h == column)
+        .unwrap();
+    let record = reader.records().nth(row).unwrap().unwrap();
+    record[j].to_owned()
 }
 
 /// Runs the sweep `args` on `fmu` in process and with `--isolate --call-timeout 30`, asserts
@@ -288,13 +294,12 @@ fn an_isolated_sweep_loads_no_fmu_library_in_its_own_process() {
         "{stderr}"
     );
     let csv = std::fs::read_to_string(dir.path().join("iso/sweep.csv")).unwrap();
-    // (The reason holds commas: the CSV line, not a naively split cell.)
-    let rows: Vec<&str> = csv.lines().skip(1).collect();
-    assert_eq!(rows.len(), 2, "{csv}");
-    for row in rows {
+    assert_eq!(csv.lines().count(), 3, "{csv}");
+    for row in 0..2 {
+        let failure = cell(&csv, row, "failure");
         assert!(
-            row.contains("Arm.fmu died in the set-up (opening the FMU")
-                && row.contains("killed by signal 11 (SIGSEGV)"),
+            failure.contains("Arm.fmu died in the set-up (opening the FMU")
+                && failure.contains("killed by signal 11 (SIGSEGV)"),
             "{csv}"
         );
     }
@@ -336,4 +341,46 @@ fn an_in_process_sweep_killed_by_its_fmu_keeps_the_completed_sets_as_partial() {
     );
     assert!(!dir.path().join("alone/sweep.csv.partial").exists());
     assert_eq!(partial, reference, "header and set 0");
+}
+
+#[test]
+fn a_set_whose_plant_fails_to_end_keeps_its_results() {
+    // Every trial completes, then fmi2Terminate fails: the set is failed, naming it, with
+    // its final error and reduction kept (they were blanked as for a set that stopped).
+    let dir = tempfile::tempdir().unwrap();
+    let library = compile_stub(&["-DSTUB_TERMINATE_ERROR"]);
+    let fmu = stub_fmu_with(dir.path(), "Arm.fmu", &stub_arm_description(), &library);
+    let args = [
+        "--friction",
+        "normal",
+        "--step",
+        "0.01",
+        "--trials",
+        "2",
+        "--param",
+        "dq2_0=0,0.5",
+    ];
+    for (out, extra) in [("in", &[][..]), ("iso", &["--isolate"][..])] {
+        let all: Vec<&str> = args.iter().chain(extra).copied().collect();
+        let output = sweep(&fmu, dir.path(), out, &all);
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(1), "{out}: {stderr}");
+        assert!(
+            stderr.contains("error: every set failed (set 0: "),
+            "{stderr}"
+        );
+        let csv = std::fs::read_to_string(dir.path().join(out).join("sweep.csv")).unwrap();
+        for row in 0..2 {
+            let failure = cell(&csv, row, "failure");
+            assert!(
+                failure.starts_with("the trials completed, but ending the plant failed: ")
+                    && failure.contains("fmi2Terminate"),
+                "{out}: {csv}"
+            );
+            let first: f64 = cell(&csv, row, "error_l1_trial1").parse().unwrap();
+            let last: f64 = cell(&csv, row, "error_l1_final").parse().unwrap();
+            let reduction: f64 = cell(&csv, row, "reduction").parse().unwrap();
+            assert_eq!(reduction, last / first, "{out}: {csv}");
+        }
+    }
 }
