@@ -1,19 +1,22 @@
 //! `--isolate` and `--call-timeout` of `cosim simulate`, `cosim ilc`, `cosim run` and
 //! `cosim sweep`: the FMU instance lives in a child process, this program run as
-//! `cosim __fmu-worker COMMAND ARGS` (the command's own arguments, parsed again), served by
+//! `cosim __fmu-worker COMMAND ARGS` (the command's own arguments, parsed again; what the
+//! master read of them, simulate's and run's `--input`, is passed, not read again:
+//! `passed_input`), served by
 //! [`slave_host::isolate::WorkerChannel`] and driven by [`slave_host::isolate::IsolatedSlave`].
 //! What the workers of simulate and ilc build and tell the master is here, those of run and
 //! sweep in `isolate_run`; the protocol and the process handling are in
 //! [`slave_host::isolate`].
 
 use super::ilc::IlcArgs;
+use super::passed_input::{receive, InputFdArg, PassedInput, ReadInput};
 use super::simulate::{prepare, Prepared, SimulateArgs};
 use super::values::positive;
 use anyhow::Context;
 use clap::{Args, Subcommand};
 use controller::Trajectory;
 use cosim::master::input::InputKind;
-use cosim::master::{arm_slave, run_records, EndingSlave, InputTable, SimulationSpec};
+use cosim::master::{arm_slave, run_records, EndingSlave, SimulationSpec};
 use result_files::ColumnKind;
 use serde::{Deserialize, Serialize};
 use slave_host::isolate::{IsolatedSlave, Isolation, WorkerChannel};
@@ -59,8 +62,8 @@ impl IsolateArgs {
 /// The commands a worker hosts the FMU instance of.
 #[derive(Debug, Subcommand)]
 pub enum WorkerCommand {
-    /// The instance of `cosim simulate ARGS`.
-    Simulate(SimulateArgs),
+    /// The instance of `cosim simulate ARGS [--input-fd FD]`.
+    Simulate(SimulateWorkerArgs),
     /// The plant instance of `cosim ilc ARGS`.
     Ilc(Box<IlcArgs>),
     /// One component of `cosim run ARGS --component INDEX`.
@@ -103,6 +106,16 @@ pub(super) fn worker_args() -> Vec<OsString> {
         .collect()
 }
 
+/// `cosim __fmu-worker simulate ARGS [--input-fd FD]`: the master's arguments, and where it
+/// passed the `--input` table it read.
+#[derive(Debug, Args)]
+pub struct SimulateWorkerArgs {
+    #[command(flatten)]
+    simulate: SimulateArgs,
+    #[command(flatten)]
+    input: InputFdArg,
+}
+
 /// What the worker of `cosim simulate` tells the master.
 #[derive(Debug, Serialize, Deserialize)]
 struct SimulateGreeting {
@@ -117,17 +130,28 @@ struct SimulateGreeting {
     variable_step: bool,
 }
 
-/// Starts the worker of `cosim simulate` (the master already read `input`) and returns it
-/// as the slave to simulate.
+/// Starts the worker of `cosim simulate`, passing it the `input` the master read, and
+/// returns it as the slave to simulate.
 pub(super) fn spawn_simulate(
     args: &SimulateArgs,
-    input: Option<InputTable>,
+    input: Option<ReadInput>,
 ) -> anyhow::Result<Prepared<dyn EndingSlave>> {
+    let isolation = args.isolation.isolation()?;
+    let passed = input
+        .as_ref()
+        .map(|read| PassedInput::new(&read.text))
+        .transpose()?;
+    let mut worker = worker_args();
+    worker.extend(passed.iter().flat_map(PassedInput::args));
     let (slave, hello): (IsolatedSlave, SimulateGreeting) =
-        IsolatedSlave::spawn(&args.isolation.isolation()?, &worker_args(), &args.fmu)?;
+        IsolatedSlave::spawn(&isolation, &worker, &args.fmu)?;
+    // The worker has greeted: it has read the input.
+    drop(passed);
     let kinds = hello.kinds.chars().map(column_kind).collect();
     let input_kinds: Vec<InputKind> = hello.input_kinds.chars().map(input_kind).collect();
-    let input = input.map(|t| t.with_kinds(&input_kinds)).transpose()?;
+    let input = input
+        .map(|read| read.table.with_kinds(&input_kinds))
+        .transpose()?;
     Ok(Prepared {
         slave: Box::new(slave),
         input,
@@ -142,16 +166,13 @@ pub(super) fn spawn_simulate(
     })
 }
 
-/// The worker's slave of `cosim simulate`: prepared as in process.
+/// The worker's slave of `cosim simulate`: prepared as in process, with the input table the
+/// master passed.
 fn simulate_worker(
-    args: &SimulateArgs,
+    args: &SimulateWorkerArgs,
 ) -> anyhow::Result<(Box<dyn EndingSlave>, SimulateGreeting)> {
-    let input = args
-        .input
-        .as_deref()
-        .map(InputTable::from_csv)
-        .transpose()?;
-    let prepared = prepare(args, input)?;
+    let input = receive(args.simulate.input.as_deref(), &args.input)?;
+    let prepared = prepare(&args.simulate, input)?;
     let greeting = SimulateGreeting {
         names: prepared.names,
         kinds: prepared.kinds.iter().map(|k| kind_char(*k)).collect(),

@@ -3,16 +3,19 @@
 //! [`super::isolate::IsolateArgs`]).
 //!
 //! - `cosim run SYSTEM --isolate`: each component's instance lives in a worker of its own,
-//!   `cosim __fmu-worker run ARGS --component INDEX`, which reads and plans the system again
-//!   from the same arguments (the model descriptions of the other components read without
-//!   loading their libraries) and serves a [`ComponentSlave`] of that component alone; the
-//!   master reads the model descriptions the same way and loads no FMU library at all.
+//!   `cosim __fmu-worker run ARGS --component INDEX [--input-fd FD]`, which reads and plans
+//!   the system again from the same arguments (the model descriptions of the other
+//!   components read without loading their libraries) and the `--input` table the master
+//!   read and passed (`passed_input`), and serves a [`ComponentSlave`] of that component
+//!   alone; the master reads the model descriptions the same way and loads no FMU library
+//!   at all.
 //! - `cosim sweep --isolate`: each set's plant lives in a worker,
 //!   `cosim __fmu-worker sweep-plant --fmu F --name set<index> --friction M --step H
 //!   --restart R --param ...` (the set's plant parameters), which sets the instance up as
 //!   [`set_plant`] does in process.
 
 use super::isolate::{worker_args, IsolateArgs, WORKER_COMMAND};
+use super::passed_input::{receive, InputFdArg, PassedInput};
 use super::run::RunArgs;
 use anyhow::Context;
 use clap::Args;
@@ -36,6 +39,8 @@ pub struct RunWorkerArgs {
     /// The component this worker hosts (0-based, in the order of the system's elements).
     #[arg(long = "component", value_name = "INDEX")]
     component: usize,
+    #[command(flatten)]
+    input: InputFdArg,
 }
 
 /// The model description of every component of `ssp`, each FMU read once, without loading
@@ -69,19 +74,24 @@ fn plan(
     Ok(SystemSetup::new(ssp, &descriptions, options)?)
 }
 
-/// Starts a worker per component of `ssp` (this process's `cosim run` arguments and
-/// `--component INDEX`) and returns the plan and the system on them.
+/// Starts a worker per component of `ssp` (this process's `cosim run` arguments,
+/// `--component INDEX` and, with an `--input` whose text the master read, `--input-fd FD`)
+/// and returns the plan and the system on them.
 pub(super) fn spawn_system(
     isolation: &IsolateArgs,
     ssp: &Ssp,
     options: &RunOptions,
+    input: Option<&str>,
 ) -> anyhow::Result<(SystemSetup, SystemSlave)> {
     let setup = plan(ssp, &descriptions(ssp, None)?, options)?;
     let isolation = isolation.isolation()?;
+    // Open until every worker has greeted, that is, has read it.
+    let passed = input.map(PassedInput::new).transpose()?;
     let mut components: Vec<Box<dyn EndingSlave>> = Vec::new();
     for (c, component) in setup.plan.components.iter().enumerate() {
         let mut args = worker_args();
         args.extend(["--component".into(), c.to_string().into()]);
+        args.extend(passed.iter().flat_map(PassedInput::args));
         let (slave, name): (IsolatedSlave, String) =
             IsolatedSlave::spawn(&isolation, &args, &component.path).with_context(|| {
                 format!(
@@ -97,15 +107,19 @@ pub(super) fn spawn_system(
         );
         components.push(Box::new(slave));
     }
+    drop(passed);
     let slave = SystemSlave::with_components(setup.plan.clone(), components, setup.spec.start)?;
     Ok((setup, slave))
 }
 
 /// The worker's slave of `cosim run ... --component INDEX`: the system planned as the
-/// master planned it, and that component instantiated, its parameters applied and
-/// initialized as in process; with the component's name for the greeting.
+/// master planned it (with the input table the master passed), and that component
+/// instantiated, its parameters applied and initialized as in process; with the component's
+/// name for the greeting.
 pub(super) fn component_worker(args: &RunWorkerArgs) -> anyhow::Result<(ComponentSlave, String)> {
-    let options = args.run.options()?;
+    let options = args
+        .run
+        .options(receive(args.run.input.as_deref(), &args.input)?);
     let ssp = ssp::read(&args.run.system)?;
     let components = &ssp.structure.system.components;
     let c = args.component;

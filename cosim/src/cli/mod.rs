@@ -14,6 +14,7 @@ mod inspect;
 mod isolate;
 mod isolate_model;
 mod isolate_run;
+mod passed_input;
 mod run;
 mod signals;
 mod simulate;

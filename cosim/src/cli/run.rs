@@ -25,7 +25,7 @@ pub struct RunArgs {
     /// (as for `cosim simulate --input`, the row of t_k, k ≥ 1, is recorded before the values
     /// of t_k are set).
     #[arg(long, value_name = "CSV")]
-    input: Option<PathBuf>,
+    pub(super) input: Option<PathBuf>,
     /// Start time [s] (default: the SSD's DefaultExperiment, else 0).
     #[arg(long, value_name = "T0", value_parser = finite)]
     start: Option<f64>,
@@ -60,20 +60,16 @@ pub struct RunArgs {
 }
 
 impl RunArgs {
-    /// The settings of the run (the `--input` CSV read).
-    pub(super) fn options(&self) -> anyhow::Result<RunOptions> {
-        Ok(RunOptions {
+    /// The settings of the run, with the table of its `--input` CSV.
+    pub(super) fn options(&self, input: Option<InputTable>) -> RunOptions {
+        RunOptions {
             start: self.start,
             stop: self.stop,
             step: self.step,
             algorithm: self.algorithm,
             component_steps: self.component_steps.clone(),
-            input: self
-                .input
-                .as_deref()
-                .map(InputTable::from_csv)
-                .transpose()?,
-        })
+            input,
+        }
     }
 }
 
@@ -97,10 +93,14 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
             .with_context(|| format!("cannot remove the earlier result {}", out.display()))?;
     }
     let cannot = || format!("cannot run system {}", args.system.display());
-    let options = args.options()?;
+    let (text, table) = match super::passed_input::read(args.input.as_deref())? {
+        Some(read) => (Some(read.text), Some(read.table)),
+        None => (None, None),
+    };
+    let options = args.options(table);
     let ssp = ssp::read(&args.system).with_context(cannot)?;
     let (setup, mut slave) = match args.isolation.isolate {
-        true => super::isolate_run::spawn_system(&args.isolation, &ssp, &options),
+        true => super::isolate_run::spawn_system(&args.isolation, &ssp, &options, text.as_deref()),
         false => in_process(&ssp, &options),
     }
     .with_context(cannot)?;

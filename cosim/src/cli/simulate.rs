@@ -78,15 +78,11 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         atomic_write::remove_if_present(out)
             .with_context(|| format!("cannot remove the earlier result {}", out.display()))?;
     }
-    let input = args
-        .input
-        .as_deref()
-        .map(InputTable::from_csv)
-        .transpose()?;
+    let input = super::passed_input::read(args.input.as_deref())?;
     let mut prepared: Prepared<dyn EndingSlave> = if args.isolation.isolate {
         super::isolate::spawn_simulate(args, input)?
     } else {
-        let in_process = prepare(args, input)?;
+        let in_process = prepare(args, input.map(|read| read.table))?;
         Prepared {
             slave: in_process.slave,
             input: in_process.input,

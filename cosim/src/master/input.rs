@@ -76,12 +76,20 @@ impl InputTable {
     /// double-quoted, as FMPy writes them) and whose cells are finite numbers, with a
     /// non-decreasing time column and at least one row.
     pub fn from_csv(path: &Path) -> Result<Self, InputError> {
-        let text = atomic_write::read_to_string_capped(path, atomic_write::MAX_INPUT_FILE_BYTES)
-            .map_err(|source| InputError::Read {
+        Self::from_csv_text(&Self::read_csv_text(path)?, path)
+    }
+
+    /// The text of the CSV file at `path`, read once (up to
+    /// [`atomic_write::MAX_INPUT_FILE_BYTES`]) as [`InputTable::from_csv`] reads it, for a
+    /// caller that parses it with [`InputTable::from_csv_text`] and keeps it, e.g. to pass it
+    /// on to another process.
+    pub fn read_csv_text(path: &Path) -> Result<String, InputError> {
+        atomic_write::read_to_string_capped(path, atomic_write::MAX_INPUT_FILE_BYTES).map_err(
+            |source| InputError::Read {
                 path: path.to_owned(),
                 source,
-            })?;
-        Self::from_csv_text(&text, path)
+            },
+        )
     }
 
     /// Parses CSV `text` as [`InputTable::from_csv`] does; `source` names it in errors.

@@ -93,12 +93,7 @@ fn an_isolated_run_equals_the_in_process_run_byte_for_byte() {
     );
     assert_eq!(iso, in_process, "driven arm: the isolated result differs");
     // The arm stays put until t = 0.5 s (examples/README.md), then moves: the input reached it.
-    let q1: Vec<f64> = String::from_utf8(iso)
-        .unwrap()
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').nth(1).unwrap().parse().unwrap())
-        .collect();
+    let q1 = first_output(&iso);
     assert!(
         (q1[q1.len() - 1] - q1[0]).abs() > 1e-6,
         "q1 {} … {}",
@@ -138,9 +133,24 @@ fn an_isolated_run_equals_the_in_process_run_byte_for_byte() {
     assert_eq!(error(&["--isolate"]), in_process);
 }
 
+/// The first column after `time` of a result CSV, row by row.
+fn first_output(csv: &[u8]) -> Vec<f64> {
+    std::str::from_utf8(csv)
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(1).unwrap().parse().unwrap())
+        .collect()
+}
+
 /// A → B: the sound Stub A (u bound to 2, so A.x = 2 t) drives B's input with A.x; B is the
 /// Stub compiled with `defines`, as `dir/resources/b.fmu`. Returns the SSD.
 fn stub_chain(dir: &Path, defines: &[&str]) -> std::path::PathBuf {
+    stub_system(dir, &stub_description(), &compile_stub(defines))
+}
+
+/// [`stub_chain`] with both model descriptions `description` and B's library `library`.
+fn stub_system(dir: &Path, description: &str, library: &[u8]) -> std::path::PathBuf {
     let connectors = [("x", "output"), ("u", "input")];
     let binding = inline_binding("", &parameter("u", "Real", "2", None));
     let text = ssd(
@@ -159,9 +169,8 @@ fn stub_chain(dir: &Path, defines: &[&str]) -> std::path::PathBuf {
     );
     let resources = dir.join("resources");
     std::fs::create_dir_all(&resources).unwrap();
-    stub_fmu_with(&resources, "a.fmu", &stub_description(), stub_library());
-    let library = compile_stub(defines);
-    stub_fmu_with(&resources, "b.fmu", &stub_description(), &library);
+    stub_fmu_with(&resources, "a.fmu", description, stub_library());
+    stub_fmu_with(&resources, "b.fmu", description, library);
     std::fs::write(dir.join("system.ssd"), text).unwrap();
     dir.join("system.ssd")
 }
@@ -332,4 +341,60 @@ fn the_ilc_system_example_runs_isolated_as_in_process() {
         assert_eq!(iso, in_process, "{algorithm}: the isolated result differs");
         assert!(String::from_utf8(iso).unwrap().lines().count() > 2);
     }
+}
+
+/// Writes `text` into the named pipe `fifo` (created here) from a thread of its own, once a
+/// reader opens it; a second reader finds no writer and waits.
+fn serve_once_through_fifo(fifo: &Path, text: String) {
+    let name = std::ffi::CString::new(fifo.as_os_str().as_encoded_bytes()).unwrap();
+    // SAFETY: mkfifo with a NUL-terminated path.
+    assert_eq!(unsafe { libc::mkfifo(name.as_ptr(), 0o600) }, 0, "mkfifo");
+    let fifo = fifo.to_owned();
+    std::thread::spawn(move || {
+        use std::io::Write;
+        let mut pipe = std::fs::OpenOptions::new().write(true).open(fifo).unwrap();
+        pipe.write_all(text.as_bytes()).unwrap();
+    });
+}
+
+#[test]
+fn an_isolated_run_takes_its_input_from_a_fifo_as_in_process_from_the_file() {
+    let Some(fmu) = two_link_arm(module_path!()) else {
+        return;
+    };
+    let examples = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples");
+    let csv = std::fs::read_to_string(examples.join("driven_arm.csv")).unwrap();
+    let driven = SystemDir::new(
+        &std::fs::read_to_string(examples.join("driven_arm.ssd")).unwrap(),
+        &[
+            ("driven_arm.csv", csv.as_bytes()),
+            ("resources/TwoLinkArm.fmu", &std::fs::read(&fmu).unwrap()),
+        ],
+    );
+    let dir = driven.dir.path();
+    let args = ["--stop", "0.6"];
+    let file: Vec<&str> = args
+        .iter()
+        .copied()
+        .chain(["--input", "driven_arm.csv"])
+        .collect();
+    let in_process = result(dir, "in.csv", run(&driven.ssd(), dir, "in.csv", &file));
+    // `--input <(cat driven_arm.csv)` as a named pipe: the master reads it, the worker gets
+    // the text from the master. A worker that opened the pipe again would wait for a writer
+    // that never comes, until --call-timeout ended its set-up (before: `input file …, line
+    // 1: the file is empty (no header)` for a process substitution).
+    serve_once_through_fifo(&dir.join("input.fifo"), csv);
+    let fifo: Vec<&str> = args
+        .iter()
+        .copied()
+        .chain(["--input", "input.fifo", "--isolate", "--call-timeout", "20"])
+        .collect();
+    let iso = result(dir, "iso.csv", run(&driven.ssd(), dir, "iso.csv", &fifo));
+    assert_eq!(iso, in_process, "the isolated result from the FIFO differs");
+    // The input reached the arm: it stays put until t = 0.5 s, then moves.
+    let q1 = first_output(&iso);
+    assert_eq!(q1.len(), 601);
+    assert!((q1[600] - q1[0]).abs() > 1e-6, "q1 {} … {}", q1[0], q1[600]);
+    let left: Vec<_> = std::fs::read_dir(dir.join("tmp")).unwrap().collect();
+    assert!(left.is_empty(), "left in TMPDIR: {left:?}");
 }

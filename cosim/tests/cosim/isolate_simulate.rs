@@ -192,3 +192,90 @@ fn an_abort_in_free_instance_after_a_complete_isolated_run_keeps_the_results() {
     let left: Vec<_> = std::fs::read_dir(dir.path().join("tmp")).unwrap().collect();
     assert!(left.is_empty(), "left in TMPDIR: {left:?}");
 }
+
+/// `cosim simulate fmu --stop 0.1 --step 0.01 --out OUT --input /dev/stdin extra` in `dir`
+/// (TMPDIR `dir/tmp`), its standard input a pipe that carries `csv` and then ends: what a
+/// user's `cmd | cosim simulate … --input /dev/stdin` or `--input <(cmd)` gives cosim, a
+/// stream that only one reader can read, once. Exit status and stderr.
+fn simulate_piped(
+    fmu: &Path,
+    dir: &Path,
+    out: &str,
+    csv: &str,
+    extra: &[&str],
+) -> (Option<i32>, String) {
+    use std::io::Write;
+    std::fs::create_dir_all(dir.join("tmp")).unwrap();
+    let mut command = Command::new(env!("CARGO_BIN_EXE_cosim"));
+    command
+        .env("TMPDIR", dir.join("tmp"))
+        .arg("simulate")
+        .arg(fmu)
+        .args(["--stop", "0.1", "--step", "0.01", "--out", out])
+        .args(["--input", "/dev/stdin"])
+        .args(extra)
+        .current_dir(dir)
+        .stdin(std::process::Stdio::piped());
+    let mut child = command
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stdin = child.stdin.take().unwrap();
+    let text = csv.to_owned();
+    let writer = std::thread::spawn(move || stdin.write_all(text.as_bytes()));
+    let output = child.wait_with_output().unwrap();
+    writer.join().unwrap().unwrap();
+    (
+        output.status.code(),
+        String::from_utf8_lossy(&output.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn an_isolated_run_takes_its_input_from_a_pipe_as_in_process_from_the_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let fmu = stub_fmu_with(dir.path(), "Stub.fmu", &stub_description(), stub_library());
+    // u steps from 1 to 3 at t = 0.05 (the later of two rows at one time applies), x' = 2 u:
+    // x(0.1) = 0.05 · 2 + 0.05 · 6 = 0.4.
+    let csv = "time,u\n0,1\n0.05,1\n0.05,3\n1,3\n";
+    std::fs::write(dir.path().join("u.csv"), csv).unwrap();
+    let (status, stderr) = simulate(
+        &fmu,
+        dir.path(),
+        "in.csv",
+        &["--input", "u.csv", "--param", "k=2"],
+    );
+    assert_eq!(status, Some(0), "{stderr}");
+    // The master reads the pipe once and passes the text to its worker (before, the worker
+    // read /dev/stdin again, its own /dev/null: `the file is empty (no header)`).
+    let (status, stderr) = simulate_piped(
+        &fmu,
+        dir.path(),
+        "iso.csv",
+        csv,
+        &["--param", "k=2", "--isolate"],
+    );
+    assert_eq!(status, Some(0), "{stderr}");
+    let read = |name: &str| std::fs::read_to_string(dir.path().join(name)).unwrap();
+    assert_eq!(read("iso.csv"), read("in.csv"));
+    let result = read("iso.csv");
+    let (t, x) = result.lines().last().unwrap().split_once(',').unwrap();
+    let (t, x): (f64, f64) = (t.parse().unwrap(), x.parse().unwrap());
+    assert!(
+        (t - 0.1).abs() < 1e-12 && (x - 0.4).abs() < 1e-12,
+        "{result}"
+    );
+    // A malformed table is refused by the master, naming the stream, before any worker.
+    let (status, stderr) = simulate_piped(
+        &fmu,
+        dir.path(),
+        "bad.csv",
+        "time,u\n0,1\n0.1,x\n",
+        &["--isolate"],
+    );
+    assert_eq!(status, Some(1), "{stderr}");
+    assert!(stderr.contains("input file /dev/stdin, line 3"), "{stderr}");
+    let left: Vec<_> = std::fs::read_dir(dir.path().join("tmp")).unwrap().collect();
+    assert!(left.is_empty(), "left in TMPDIR: {left:?}");
+}
