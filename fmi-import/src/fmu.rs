@@ -60,7 +60,7 @@ impl Fmu {
             path,
             &OpenOptions {
                 limits: *limits,
-                strict: false,
+                ..OpenOptions::default()
             },
         )
     }
@@ -68,7 +68,8 @@ impl Fmu {
     /// Like [`Fmu::open`], with explicit [`OpenOptions`]. A model description that breaks
     /// a rule of FMI 2.0 which makes a simulation impossible or unsafe is refused; one that
     /// breaks only other rules opens, with each finding logged as a warning that names the
-    /// rule and the variable (see [`Fmu::findings`]), unless `strict` refuses it too.
+    /// rule and the variable (see [`Fmu::findings`]; not logged when `quiet`), unless
+    /// `strict` refuses it too.
     pub fn open_with(path: impl AsRef<Path>, options: &OpenOptions) -> Result<Self> {
         let path = path.as_ref();
         let (dir, description, findings, co_simulation) = unpack_and_describe(path, options)?;
@@ -261,16 +262,18 @@ pub fn inspect(path: impl AsRef<Path>, options: &OpenOptions) -> Result<Inspecti
     })
 }
 
-/// Unpacks `path`, reads its model description (logging the findings) and requires
-/// Co-Simulation.
+/// Unpacks `path`, reads its model description (logging the findings unless `quiet`) and
+/// requires Co-Simulation.
 fn unpack_and_describe(
     path: &Path,
     options: &OpenOptions,
 ) -> Result<(UnpackedDir, ModelDescription, Vec<Finding>, CoSimulation)> {
     let dir = archive::unpack(path, &options.limits)?;
     let (description, findings) = read_description(path, dir.path(), options.strict)?;
-    for finding in &findings {
-        log::warn!("{}: {finding}", path.display());
+    if !options.quiet {
+        for finding in &findings {
+            log::warn!("{}: {finding}", path.display());
+        }
     }
     let Some(co_simulation) = description.co_simulation().cloned() else {
         return Err(ImportError::NotCoSimulation {
@@ -313,6 +316,10 @@ pub struct OpenOptions {
     /// Refuse a model description that breaks any rule of FMI 2.0, not only one that makes
     /// a simulation impossible or unsafe.
     pub strict: bool,
+    /// Do not log the findings (they are still in [`Fmu::findings`] and
+    /// [`Inspection::findings`]): for a process whose findings another one logs, such as an
+    /// isolated worker whose master read the same model description.
+    pub quiet: bool,
 }
 
 /// Reads, version-checks and parses `modelDescription.xml` from the unpacked directory;

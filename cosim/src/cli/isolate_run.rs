@@ -5,10 +5,10 @@
 //! - `cosim run SYSTEM --isolate`: each component's instance lives in a worker of its own,
 //!   `cosim __fmu-worker run ARGS --component INDEX [--input-fd FD]`, which reads and plans
 //!   the system again from the same arguments (the model descriptions of the other
-//!   components read without loading their libraries) and the `--input` table the master
-//!   read and passed (`passed_input`), and serves a [`ComponentSlave`] of that component
-//!   alone; the master reads the model descriptions the same way and loads no FMU library
-//!   at all.
+//!   components read without loading their libraries, their findings not logged again) and
+//!   the `--input` table the master read and passed (`passed_input`), and serves a
+//!   [`ComponentSlave`] of that component alone; the master reads the model descriptions the
+//!   same way, logging their findings once, and loads no FMU library at all.
 //! - `cosim sweep --isolate`: each set's plant lives in a worker,
 //!   `cosim __fmu-worker sweep-plant --fmu F --name set<index> --friction M --step H
 //!   --restart R --param ...` (the set's plant parameters), which sets the instance up as
@@ -43,10 +43,14 @@ pub struct RunWorkerArgs {
     input: InputFdArg,
 }
 
-/// The model description of every component of `ssp`, each FMU read once, without loading
-/// any library; `own` is the FMU of one component, opened already, whose description is
-/// taken from it.
-fn descriptions(ssp: &Ssp, own: Option<&Fmu>) -> anyhow::Result<Vec<ModelDescription>> {
+/// The model description of every component of `ssp`, each FMU read once with `options`,
+/// without loading any library; `own` is the FMU of one component, opened already, whose
+/// description is taken from it.
+fn descriptions(
+    ssp: &Ssp,
+    own: Option<&Fmu>,
+    options: &OpenOptions,
+) -> anyhow::Result<Vec<ModelDescription>> {
     let mut read: HashMap<&Path, ModelDescription> = HashMap::new();
     if let Some(fmu) = own {
         read.insert(fmu.path(), fmu.model_description().clone());
@@ -55,7 +59,7 @@ fn descriptions(ssp: &Ssp, own: Option<&Fmu>) -> anyhow::Result<Vec<ModelDescrip
     for component in &ssp.structure.system.components {
         let path = component.path.as_path();
         if !read.contains_key(path) {
-            let inspection = inspect(path, &OpenOptions::default())
+            let inspection = inspect(path, options)
                 .with_context(|| format!("component '{}' ({})", component.name, path.display()))?;
             read.insert(path, inspection.description);
         }
@@ -83,7 +87,11 @@ pub(super) fn spawn_system(
     options: &RunOptions,
     input: Option<&str>,
 ) -> anyhow::Result<(SystemSetup, SystemSlave)> {
-    let setup = plan(ssp, &descriptions(ssp, None)?, options)?;
+    let setup = plan(
+        ssp,
+        &descriptions(ssp, None, &OpenOptions::default())?,
+        options,
+    )?;
     let isolation = isolation.isolation()?;
     // Open until every worker has greeted, that is, has read it.
     let passed = input.map(PassedInput::new).transpose()?;
@@ -115,7 +123,8 @@ pub(super) fn spawn_system(
 /// The worker's slave of `cosim run ... --component INDEX`: the system planned as the
 /// master planned it (with the input table the master passed), and that component
 /// instantiated, its parameters applied and initialized as in process; with the component's
-/// name for the greeting.
+/// name for the greeting. The master logged the model descriptions' findings: they are not
+/// logged here again.
 pub(super) fn component_worker(args: &RunWorkerArgs) -> anyhow::Result<(ComponentSlave, String)> {
     let options = args
         .run
@@ -130,8 +139,12 @@ pub(super) fn component_worker(args: &RunWorkerArgs) -> anyhow::Result<(Componen
         )
     })?;
     // The master names the component and its FMU around what fails here.
-    let fmu = Fmu::open(&component.path)?;
-    let setup = plan(&ssp, &descriptions(&ssp, Some(&fmu))?, &options)?;
+    let quiet = OpenOptions {
+        quiet: true,
+        ..OpenOptions::default()
+    };
+    let fmu = Fmu::open_with(&component.path, &quiet)?;
+    let setup = plan(&ssp, &descriptions(&ssp, Some(&fmu), &quiet)?, &options)?;
     let slave = ComponentSlave::new(&setup.plan, c, &fmu, setup.spec.start, setup.spec.stop)?;
     Ok((slave, component.name.clone()))
 }

@@ -14,7 +14,7 @@ use test_support::*;
 
 /// The Stub output `x` with initial="calculated" (the stub computes it) but not listed in
 /// ModelStructure/InitialUnknowns, as PythonFMU and several modelling tools write it.
-fn missing_initial_unknown() -> String {
+pub(crate) fn missing_initial_unknown() -> String {
     stub_description().replace(
         r#"causality="output" variability="continuous" initial="exact"><Real start="0"/>"#,
         r#"causality="output" variability="continuous" initial="calculated"><Real/>"#,

@@ -398,3 +398,24 @@ fn an_isolated_run_takes_its_input_from_a_fifo_as_in_process_from_the_file() {
     let left: Vec<_> = std::fs::read_dir(dir.join("tmp")).unwrap().collect();
     assert!(left.is_empty(), "left in TMPDIR: {left:?}");
 }
+
+#[test]
+fn an_isolated_run_logs_each_components_findings_once_as_in_process() {
+    let dir = tempfile::tempdir().unwrap();
+    // Both components' FMUs (two files) break the rule initial-unknowns-complete.
+    let description = crate::importer_findings::missing_initial_unknown();
+    let system = stub_system(dir.path(), &description, stub_library());
+    let args = ["--stop", "0.1", "--step", "0.01"];
+    let mut counts = Vec::new();
+    for extra in [&[][..], &["--isolate"]] {
+        let all: Vec<&str> = args.iter().copied().chain(extra.iter().copied()).collect();
+        let (output, _) = run(&system, dir.path(), "out.csv", &all);
+        let stderr = String::from_utf8_lossy(&output.stderr).into_owned();
+        assert_eq!(output.status.code(), Some(0), "{stderr}");
+        let lines = crate::isolate_simulate::finding_lines(&stderr, "initial-unknowns-complete");
+        let of = |fmu: &str| lines.iter().filter(|l| l.contains(fmu)).count();
+        counts.push((of("a.fmu"), of("b.fmu")));
+    }
+    // Before, each worker logged both descriptions again: (3, 3) isolated.
+    assert_eq!(counts, [(1, 1), (1, 1)], "in process, isolated");
+}

@@ -279,3 +279,32 @@ fn an_isolated_run_takes_its_input_from_a_pipe_as_in_process_from_the_file() {
     let left: Vec<_> = std::fs::read_dir(dir.path().join("tmp")).unwrap().collect();
     assert!(left.is_empty(), "left in TMPDIR: {left:?}");
 }
+
+/// The lines of `stderr` that log a model-description finding of rule `rule`.
+pub(crate) fn finding_lines<'a>(stderr: &'a str, rule: &str) -> Vec<&'a str> {
+    stderr
+        .lines()
+        .filter(|l| l.starts_with("[WARN ") && l.contains(&format!("[rule {rule},")))
+        .collect()
+}
+
+#[test]
+fn an_isolated_run_logs_each_finding_once_as_in_process() {
+    let dir = tempfile::tempdir().unwrap();
+    let description = crate::importer_findings::missing_initial_unknown();
+    let fmu = stub_fmu_with(dir.path(), "Finding.fmu", &description, stub_library());
+    let mut counts = Vec::new();
+    for extra in [&[][..], &["--isolate"]] {
+        let (status, stderr) = simulate(&fmu, dir.path(), "out.csv", extra);
+        assert_eq!(status, Some(0), "{stderr}");
+        let lines = finding_lines(&stderr, "initial-unknowns-complete");
+        assert!(
+            lines
+                .iter()
+                .all(|l| l.contains("Finding.fmu") && l.contains("variable 'x'")),
+            "{stderr}"
+        );
+        counts.push(lines.len());
+    }
+    assert_eq!(counts, [1, 1], "in process, isolated");
+}
