@@ -13,7 +13,8 @@
 #   OUT    the study's directory (on a file system the compute nodes share).
 #   FMU    the plant, TwoLinkArm.fmu (on a shared file system).
 #   The options are those of `cosim sweep` except --fmu, --shard, --jobs and --out, which this
-#   script sets: the workers are the task's CPUs (--cpus-per-task).
+#   script sets: the workers are the task's CPUs (--cpus-per-task). `--isolate [--call-timeout
+#   S]` runs each set's FMU in a child process inside the task: a crash fails that set only.
 #   $COSIM names the cosim binary (default: `cosim` on the PATH).
 #
 # The array indices are the shard numbers K, 1-based as in `cosim sweep --shard K/N`: submit

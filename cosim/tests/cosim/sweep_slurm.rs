@@ -10,6 +10,9 @@
 //!   an empty shard directory and no unpacked FMU; the merge job is cancelled with it
 //!   (`--kill-on-invalid-dep`); resubmitting that task alone (`submit.sh --tasks K`) and
 //!   merging gives the same table again.
+//! - With `--isolate` after `--` (each set's plant in a process of its own inside its task),
+//!   a smaller array's merged table and manifest equal the in-process single process's, and
+//!   a task whose FMU segfaults in one set completes with that set's failure.
 //!
 //! The cluster is whatever `SLURM_CONF` (or the default configuration) names:
 //! `scripts/slurm/start-local-cluster.sh` starts one on this machine, and
@@ -217,16 +220,33 @@ fn states(job: &str) -> BTreeMap<Option<u64>, (String, String)> {
 /// Submits the study with `submit.sh` (extra arguments `extra`, e.g. `--tasks 2`) into
 /// `out`; returns the ids of the array job and the merge job.
 fn submit(setup: &Setup, out: &Path, tmp: &Path, extra: &[&str]) -> (String, String) {
+    let shards = ["--shards".to_owned(), SHARDS.to_string()];
+    let submit: Vec<&str> = shards
+        .iter()
+        .map(String::as_str)
+        .chain(extra.iter().copied())
+        .collect();
+    submit_sweep(&setup.fmu, out, tmp, &submit, &study_options())
+}
+
+/// Submits `cosim sweep --fmu FMU OPTIONS` with `submit.sh EXTRA` into `out`; returns the ids
+/// of the array job and the merge job.
+fn submit_sweep(
+    fmu: &Path,
+    out: &Path,
+    tmp: &Path,
+    extra: &[&str],
+    options: &[String],
+) -> (String, String) {
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/slurm/submit.sh");
     let mut cmd = Command::new(script);
     cmd.arg("--fmu")
-        .arg(&setup.fmu)
+        .arg(fmu)
         .arg("--out")
         .arg(out)
-        .args(["--shards", &SHARDS.to_string()])
         .args(extra)
         .arg("--")
-        .args(study_options())
+        .args(options)
         .env("COSIM", env!("CARGO_BIN_EXE_cosim"))
         .env("TMPDIR", tmp);
     let printed = run_bounded(&mut cmd).unwrap();
@@ -255,26 +275,31 @@ fn scratch(name: &str) -> PathBuf {
     dir
 }
 
+/// `cosim sweep --fmu FMU OPTIONS --out OUT` in this process's TMPDIR, which must succeed.
+fn single_process(fmu: &Path, options: &[String], out: &Path) {
+    let run = Command::new(env!("CARGO_BIN_EXE_cosim"))
+        .arg("sweep")
+        .arg("--fmu")
+        .arg(fmu)
+        .args(options)
+        .arg("--out")
+        .arg(out)
+        .output()
+        .unwrap();
+    assert!(
+        run.status.success(),
+        "cosim sweep: {}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+}
+
 /// The single-process run of the study (all cores), made once per test binary.
 fn reference(setup: &Setup) -> &'static Path {
     static DIR: OnceLock<PathBuf> = OnceLock::new();
     DIR.get_or_init(|| {
         let dir = scratch("single-process").join("whole");
         let started = Instant::now();
-        let out = Command::new(env!("CARGO_BIN_EXE_cosim"))
-            .arg("sweep")
-            .arg("--fmu")
-            .arg(&setup.fmu)
-            .args(study_options())
-            .arg("--out")
-            .arg(&dir)
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "cosim sweep: {}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        single_process(&setup.fmu, &study_options(), &dir);
         println!(
             "single process: {SAMPLES} sets in {:.1} s",
             started.elapsed().as_secs_f64()
@@ -479,6 +504,141 @@ fn slurm_task_cancelled_mid_run_and_resubmitted_alone_gives_the_same_table() {
         "the other shards are not rerun"
     );
     assert_merged_equals_reference(&out, whole);
+    assert!(files_under(&tmp).is_empty(), "{:?}", files_under(&tmp));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The cells of column `name` of a sweep table, row by row.
+fn column<'a>(table: &'a str, name: &str) -> Vec<&'a str> {
+    let header: Vec<&str> = table.lines().next().unwrap().split(',').collect();
+    let j = header.iter().position(|h| *h == name).unwrap();
+    table
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(j).unwrap_or(""))
+        .collect()
+}
+
+#[test]
+fn slurm_isolated_array_equals_the_in_process_sweep_and_outlives_a_crashing_fmu() {
+    let Some(setup) =
+        setup("slurm_isolated_array_equals_the_in_process_sweep_and_outlives_a_crashing_fmu")
+    else {
+        return;
+    };
+    let dir = scratch("isolated");
+    let tmp = dir.join("tmp");
+    let strings = |options: &[&str]| options.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+    let two = ["--shards", "2"];
+    // 1. TwoLinkArm, 4 sets of 5 trials, each set's plant in a process of its own inside
+    //    its array task (`--isolate` after `--`, as any option of cosim sweep).
+    let options = strings(&[
+        "--friction",
+        "coulomb-viscous",
+        "--param",
+        "joint1.fv=±30%",
+        "--param",
+        "joint1.fc=±30%",
+        "--samples",
+        "4",
+        "--seed",
+        "1",
+        "--trials",
+        "5",
+    ]);
+    let isolated: Vec<String> = options
+        .iter()
+        .cloned()
+        .chain(strings(&["--isolate", "--call-timeout", "60"]))
+        .collect();
+    let arm_out = dir.join("arm");
+    let started = Instant::now();
+    let (arm_array, arm_merge) = submit_sweep(&setup.fmu, &arm_out, &tmp, &two, &isolated);
+    // 2. The Stub arm (q'' = tau) that segfaults in fmi2DoStep past t = 0.1 in the instance
+    //    with dq2_0 = 0.5 only: set 1. In process that kills the task; isolated it is that
+    //    set's failure, and the task completes. Submitted as one task of sweep-task.sbatch
+    //    alone (no merge job to wait for: its shard 1/1 is the whole sweep).
+    let library = test_support::stub::compile_stub(&[
+        "-DSTUB_CRASH_IN_DOSTEP=0.105",
+        "-DSTUB_ONLY_IF_DQ2_0=0.5",
+    ]);
+    let stub = test_support::stub::stub_fmu_with(
+        &dir,
+        "Arm.fmu",
+        &test_support::stub::stub_arm_description(),
+        &library,
+    );
+    let stub_options = strings(&[
+        "--friction",
+        "normal",
+        "--step",
+        "0.01",
+        "--trials",
+        "2",
+        "--param",
+        "dq2_0=0,0.5,1,1.5",
+        "--isolate",
+    ]);
+    let stub_out = dir.join("stub");
+    let task = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/slurm/sweep-task.sbatch");
+    std::fs::create_dir_all(stub_out.join("logs")).unwrap();
+    let submitted = run_bounded(
+        Command::new("sbatch")
+            .args(["--parsable", "--array=1"])
+            .arg(format!(
+                "--export=ALL,COSIM={}",
+                env!("CARGO_BIN_EXE_cosim")
+            ))
+            .arg(format!("--output={}/logs/%x-%A_%a.out", stub_out.display()))
+            .arg(task)
+            .arg("1")
+            .arg(&stub_out)
+            .arg(&stub)
+            .args(&stub_options)
+            .env("TMPDIR", &tmp),
+    )
+    .unwrap();
+    let stub_array = submitted.trim().split(';').next().unwrap().to_owned();
+    // The single process, in process, meanwhile.
+    let whole = dir.join("whole");
+    single_process(&setup.fmu, &options, &whole);
+    wait_until_gone(&[&arm_array, &arm_merge, &stub_array]);
+    println!(
+        "an isolated array of 2 tasks and its merge, and one of 1 task: {:.1} s from \
+         submission to the tables",
+        started.elapsed().as_secs_f64()
+    );
+    assert_tasks(&arm_array, &[1, 2], "COMPLETED", &arm_out);
+    assert_eq!(
+        state(&arm_merge),
+        "COMPLETED",
+        "merge job\n{}",
+        logs(&arm_out)
+    );
+    for file in ["sweep.csv", "sweep.json"] {
+        assert_eq!(
+            read(&arm_out.join("merged").join(file)),
+            read(&whole.join(file)),
+            "merged {file} of the isolated array differs from the in-process single process's"
+        );
+    }
+    let table = read(&whole.join("sweep.csv"));
+    assert_eq!(column(&table, "failure"), ["", "", "", ""], "{table}");
+
+    assert_tasks(&stub_array, &[1], "COMPLETED", &stub_out);
+    let shard = read(&stub_out.join("shard-1-of-1/sweep.csv"));
+    let failures = column(&shard, "failure");
+    assert!(
+        failures[1].contains("Arm.fmu died in fmi2DoStep (t = 0.1)")
+            && failures[1].contains("the isolated process of FMU")
+            && failures[1].contains("killed by signal 11 (SIGSEGV)"),
+        "{shard}"
+    );
+    assert_eq!(
+        [failures[0], failures[2], failures[3]],
+        ["", "", ""],
+        "{shard}"
+    );
     assert!(files_under(&tmp).is_empty(), "{:?}", files_under(&tmp));
     std::fs::remove_dir_all(&dir).unwrap();
 }
