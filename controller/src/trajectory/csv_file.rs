@@ -40,13 +40,19 @@ impl CsvTrajectory {
     /// a row with the wrong number of fields, a first time other than 0, non-increasing time,
     /// fewer than 4 rows.
     pub fn from_path(path: &Path) -> Result<Self> {
-        let bytes = atomic_write::read_capped(path, atomic_write::MAX_INPUT_FILE_BYTES).map_err(
-            |source| ControllerError::Read {
+        Self::from_reader(path, Self::read_bytes(path)?.as_slice())
+    }
+
+    /// The content of the CSV file at `path`, read once as [`CsvTrajectory::from_path`] reads
+    /// it (up to [`atomic_write::MAX_INPUT_FILE_BYTES`]), for a caller that parses it with
+    /// [`CsvTrajectory::from_reader`] and keeps it, e.g. to pass it on to another process.
+    pub fn read_bytes(path: &Path) -> Result<Vec<u8>> {
+        atomic_write::read_capped(path, atomic_write::MAX_INPUT_FILE_BYTES).map_err(|source| {
+            ControllerError::Read {
                 path: path.to_owned(),
                 source,
-            },
-        )?;
-        Self::from_reader(path, bytes.as_slice())
+            }
+        })
     }
 
     /// Reads and validates CSV content from `reader`, as [`CsvTrajectory::from_path`] does;

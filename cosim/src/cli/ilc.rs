@@ -248,15 +248,34 @@ fn progress(trials: u64, done: u64) -> ProgressBar {
 
 /// The trajectory from `--trajectory` or the paper's.
 pub(super) fn trajectory(path: Option<&Path>) -> anyhow::Result<Arc<dyn Trajectory>> {
-    Ok(match path {
-        Some(p) => Arc::new(CsvTrajectory::from_path(p)?),
+    Ok(read_trajectory(path)?.0)
+}
+
+/// A trajectory with the bytes of the `--trajectory` file it was read from, if any.
+type ReadTrajectory = (Arc<dyn Trajectory>, Option<Vec<u8>>);
+
+/// The trajectory from `--trajectory`, read once, with the bytes read (which an isolated
+/// plant is passed, `passed_input`), or the paper's.
+fn read_trajectory(path: Option<&Path>) -> anyhow::Result<ReadTrajectory> {
+    let bytes = path.map(CsvTrajectory::read_bytes).transpose()?;
+    let trajectory = parse_trajectory(path.zip(bytes.as_deref()))?;
+    Ok((trajectory, bytes))
+}
+
+/// The trajectory of the `--trajectory` file read, its path and bytes, or the paper's
+/// without one.
+pub(super) fn parse_trajectory(
+    read: Option<(&Path, &[u8])>,
+) -> anyhow::Result<Arc<dyn Trajectory>> {
+    Ok(match read {
+        Some((path, bytes)) => Arc::new(CsvTrajectory::from_reader(path, bytes)?),
         None => Arc::new(PaperTrajectory::new()),
     })
 }
 
 /// Runs the experiment with the law `--law` from `laws`.
 pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
-    let trajectory = trajectory(args.trajectory.as_deref())?;
+    let (trajectory, trajectory_bytes) = read_trajectory(args.trajectory.as_deref())?;
     let n = trajectory.n_joints();
     let mut settings = args.settings(n)?;
     let law_params: BTreeMap<String, f64> = args.law_params.iter().cloned().collect();
@@ -336,7 +355,14 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
     let method = args.finite_difference();
     let config = args.config(settings)?;
     let resumed = memory.as_ref().map(TrialMemory::trials);
-    let experiment = plant_experiment(args, fmu.as_ref(), trajectory.clone(), &config, law, memory);
+    let experiment = plant_experiment(
+        args,
+        fmu.as_ref(),
+        (trajectory.clone(), trajectory_bytes.as_deref()),
+        &config,
+        law,
+        memory,
+    );
     let mut experiment = experiment
         .with_context(|| format!("cannot set up the ILC experiment on {}", args.fmu.display()))?;
     if let Some((model, _)) = model {
@@ -461,12 +487,13 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
 }
 
 /// The experiment on the plant `fmu` in this process, or with `--isolate` (`fmu` is then
-/// `None`) on the plant instance of a worker process; the controller's memory records the
-/// plant's run settings either way.
+/// `None`) on the plant instance of a worker process, which is passed the bytes of the
+/// `--trajectory` file read; the controller's memory records the plant's run settings either
+/// way.
 fn plant_experiment(
     args: &IlcArgs,
     fmu: Option<&Fmu>,
-    trajectory: Arc<dyn Trajectory>,
+    (trajectory, trajectory_bytes): (Arc<dyn Trajectory>, Option<&[u8]>),
     config: &ArmIlcConfig,
     law: Box<dyn controller::LearningLaw>,
     memory: Option<TrialMemory>,
@@ -483,7 +510,7 @@ fn plant_experiment(
                 "--drift cannot be combined with --isolate: the isolated plant takes no \
                  parameters between trials"
             );
-            let (slave, records) = super::isolate::spawn_ilc_plant(args)?;
+            let (slave, records) = super::isolate::spawn_ilc_plant(args, trajectory_bytes)?;
             (Box::new(slave), records, None)
         }
     };

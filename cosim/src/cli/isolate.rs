@@ -1,15 +1,15 @@
 //! `--isolate` and `--call-timeout` of `cosim simulate`, `cosim ilc`, `cosim run` and
 //! `cosim sweep`: the FMU instance lives in a child process, this program run as
 //! `cosim __fmu-worker COMMAND ARGS` (the command's own arguments, parsed again; what the
-//! master read of them, simulate's and run's `--input`, is passed, not read again:
-//! `passed_input`), served by
-//! [`slave_host::isolate::WorkerChannel`] and driven by [`slave_host::isolate::IsolatedSlave`].
+//! master read of them, simulate's and run's `--input` and ilc's `--trajectory`, is passed,
+//! not read again: `passed_input`), served by [`slave_host::isolate::WorkerChannel`] and
+//! driven by [`slave_host::isolate::IsolatedSlave`].
 //! What the workers of simulate and ilc build and tell the master is here, those of run and
 //! sweep in `isolate_run`; the protocol and the process handling are in
 //! [`slave_host::isolate`].
 
 use super::ilc::IlcArgs;
-use super::passed_input::{receive, InputFdArg, PassedInput, ReadInput};
+use super::passed_input::{receive, received, InputFdArg, PassedInput, ReadInput};
 use super::simulate::{prepare, Prepared, SimulateArgs};
 use super::values::positive;
 use anyhow::Context;
@@ -64,8 +64,8 @@ impl IsolateArgs {
 pub enum WorkerCommand {
     /// The instance of `cosim simulate ARGS [--input-fd FD]`.
     Simulate(SimulateWorkerArgs),
-    /// The plant instance of `cosim ilc ARGS`.
-    Ilc(Box<IlcArgs>),
+    /// The plant instance of `cosim ilc ARGS [--input-fd FD]`.
+    Ilc(Box<IlcWorkerArgs>),
     /// One component of `cosim run ARGS --component INDEX`.
     Run(Box<super::isolate_run::RunWorkerArgs>),
     /// One set's plant of `cosim sweep --isolate`.
@@ -116,6 +116,16 @@ pub struct SimulateWorkerArgs {
     input: InputFdArg,
 }
 
+/// `cosim __fmu-worker ilc ARGS [--input-fd FD]`: the master's arguments, and where it passed
+/// the `--trajectory` file it read.
+#[derive(Debug, Args)]
+pub struct IlcWorkerArgs {
+    #[command(flatten)]
+    ilc: IlcArgs,
+    #[command(flatten)]
+    input: InputFdArg,
+}
+
 /// What the worker of `cosim simulate` tells the master.
 #[derive(Debug, Serialize, Deserialize)]
 struct SimulateGreeting {
@@ -139,7 +149,7 @@ pub(super) fn spawn_simulate(
     let isolation = args.isolation.isolation()?;
     let passed = input
         .as_ref()
-        .map(|read| PassedInput::new(&read.text))
+        .map(|read| PassedInput::new(read.text.as_bytes()))
         .transpose()?;
     let mut worker = worker_args();
     worker.extend(passed.iter().flat_map(PassedInput::args));
@@ -189,18 +199,28 @@ fn simulate_worker(
     Ok((prepared.slave, greeting))
 }
 
-/// Starts the worker of `cosim ilc`'s plant; returns it with the plant's run settings
-/// ([`run_records`]) for the memory.
+/// Starts the worker of `cosim ilc`'s plant, passing it the bytes of the `--trajectory` file
+/// the master read; returns it with the plant's run settings ([`run_records`]) for the memory.
 pub(super) fn spawn_ilc_plant(
     args: &IlcArgs,
+    trajectory: Option<&[u8]>,
 ) -> anyhow::Result<(IsolatedSlave, Vec<(String, String)>)> {
     let isolation = args.isolation.isolation()?;
-    Ok(IsolatedSlave::spawn(&isolation, &worker_args(), &args.fmu)?)
+    let passed = trajectory.map(PassedInput::new).transpose()?;
+    let mut worker = worker_args();
+    worker.extend(passed.iter().flat_map(PassedInput::args));
+    Ok(IsolatedSlave::spawn(&isolation, &worker, &args.fmu)?)
 }
 
-/// The worker's slave of `cosim ilc`: the plant as [`arm_slave`] sets it up in process.
-fn ilc_worker(args: &IlcArgs) -> anyhow::Result<(cosim::master::FmuSlave, Vec<(String, String)>)> {
-    let trajectory = super::ilc::trajectory(args.trajectory.as_deref())?;
+/// The worker's slave of `cosim ilc`: the plant as [`arm_slave`] sets it up in process, on
+/// the trajectory the master passed.
+fn ilc_worker(
+    worker: &IlcWorkerArgs,
+) -> anyhow::Result<(cosim::master::FmuSlave, Vec<(String, String)>)> {
+    let args = &worker.ilc;
+    let read = received("--trajectory", args.trajectory.as_deref(), &worker.input)?;
+    let trajectory =
+        super::ilc::parse_trajectory(read.as_ref().map(|(path, bytes)| (*path, bytes.as_slice())))?;
     let config = args.plant_config()?;
     let fmu = fmi_import::Fmu::open(&args.fmu)
         .with_context(|| format!("cannot open FMU {}", args.fmu.display()))?;

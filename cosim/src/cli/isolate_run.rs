@@ -94,7 +94,9 @@ pub(super) fn spawn_system(
     )?;
     let isolation = isolation.isolation()?;
     // Open until every worker has greeted, that is, has read it.
-    let passed = input.map(PassedInput::new).transpose()?;
+    let passed = input
+        .map(|text| PassedInput::new(text.as_bytes()))
+        .transpose()?;
     let mut components: Vec<Box<dyn EndingSlave>> = Vec::new();
     for (c, component) in setup.plan.components.iter().enumerate() {
         let mut args = worker_args();

@@ -1,15 +1,16 @@
-//! The `--input` CSV of `cosim simulate --isolate` and `cosim run --isolate`, read once, by
-//! the master, and passed to its workers.
+//! The `--input` CSV of `cosim simulate --isolate` and `cosim run --isolate`, and the
+//! `--trajectory` CSV of `cosim ilc --isolate`'s plant, read once, by the master, and passed
+//! to its workers.
 //!
-//! The workers parse the master's own arguments again, but they must not read `--input`
+//! The workers parse the master's own arguments again, but they must not read such a file
 //! again: a FIFO, `/dev/stdin` or `<(cmd)` is empty (or gone) after the master read it, and a
 //! file changed in between would give a worker other values than the master checked. So the
 //! master reads the file once ([`read`]), parses it, and puts the text it read into a sealed
 //! `memfd` ([`PassedInput`]: writing, growing, shrinking and further seals are refused, so no
 //! process, not even an FMU in an earlier component's worker, can change it), which the
 //! workers it spawns inherit at the descriptor `--input-fd N` names. Each worker reads that
-//! text ([`receive`]) and parses it as the master did, naming the `--input` path in any
-//! message, so its table is the master's. Nothing is on a file system: nothing is left
+//! text ([`receive`], [`received`]) and parses it as the master did, naming the file's path
+//! in any message, so its table (or trajectory) is the master's. Nothing is on a file system: nothing is left
 //! behind however the master or a worker ends, and the master closes its descriptor once
 //! its workers have greeted it (they read the text during their set-up).
 
@@ -52,22 +53,23 @@ pub(super) fn read(path: Option<&Path>) -> anyhow::Result<Option<ReadInput>> {
 /// The worker's hidden option naming the descriptor of the input the master passed.
 #[derive(Debug, Clone, Args)]
 pub struct InputFdArg {
-    /// The descriptor at which the master passed the text of `--input` (internal).
+    /// The descriptor at which the master passed the text of `--input` (ilc: `--trajectory`)
+    /// (internal).
     #[arg(long = "input-fd", value_name = "FD", hide = true)]
     input_fd: Option<libc::c_int>,
 }
 
-/// The text of an input CSV in a sealed `memfd` that the processes the master spawns while
-/// it lives inherit; closed when dropped.
+/// The content of a file the master read in a sealed `memfd` that the processes the master
+/// spawns while it lives inherit; closed when dropped.
 pub(super) struct PassedInput {
     /// Not closed on exec, at [`LOWEST_FD`] or above.
     inherited: OwnedFd,
 }
 
 impl PassedInput {
-    /// Puts `text` into a new sealed `memfd` with a descriptor the workers inherit.
-    pub(super) fn new(text: &str) -> anyhow::Result<Self> {
-        let cannot = "cannot pass the --input table to the isolated processes";
+    /// Puts `bytes` into a new sealed `memfd` with a descriptor the workers inherit.
+    pub(super) fn new(bytes: &[u8]) -> anyhow::Result<Self> {
+        let cannot = "cannot pass the file the master read to the isolated processes";
         // SAFETY: memfd_create with a static name; the descriptor is then owned.
         let fd = unsafe {
             libc::memfd_create(
@@ -80,7 +82,7 @@ impl PassedInput {
         }
         // SAFETY: a fresh descriptor nobody else owns.
         let mut file = File::from(unsafe { OwnedFd::from_raw_fd(fd) });
-        file.write_all(text.as_bytes()).context(cannot)?;
+        file.write_all(bytes).context(cannot)?;
         // SAFETY: fcntl on the descriptor `file` owns; F_DUPFD returns a new one, owned below.
         let inherited = unsafe {
             if libc::fcntl(file.as_raw_fd(), libc::F_ADD_SEALS, SEALS) != 0 {
@@ -109,20 +111,33 @@ impl PassedInput {
 /// `fd`'s descriptor (read there, not from `path`, which only names it in messages), or
 /// `None` when the master's command had no `--input`.
 pub(super) fn receive(path: Option<&Path>, fd: &InputFdArg) -> anyhow::Result<Option<InputTable>> {
+    received("--input", path, fd)?
+        .map(|(path, bytes)| Ok(InputTable::from_csv_text(&String::from_utf8(bytes)?, path)?))
+        .transpose()
+}
+
+/// The worker's side: `path`, the file of the master's `option`, with its content as the
+/// master read it and passed it at `fd`'s descriptor, or `None` when the master's command had
+/// no such file.
+pub(super) fn received<'a>(
+    option: &str,
+    path: Option<&'a Path>,
+    fd: &InputFdArg,
+) -> anyhow::Result<Option<(&'a Path, Vec<u8>)>> {
     let (path, fd) = match (path, fd.input_fd) {
         (None, None) => return Ok(None),
         (Some(path), Some(fd)) => (path, fd),
-        (Some(_), None) => anyhow::bail!("--input needs --input-fd in an isolated process"),
-        (None, Some(_)) => anyhow::bail!("--input-fd without --input"),
+        (Some(_), None) => anyhow::bail!("{option} needs --input-fd in an isolated process"),
+        (None, Some(_)) => anyhow::bail!("--input-fd without {option}"),
     };
-    let text = read_sealed(fd).with_context(|| {
-        format!("cannot read the --input table the master passed at descriptor {fd}")
+    let bytes = read_sealed(fd).with_context(|| {
+        format!("cannot read the {option} file the master passed at descriptor {fd}")
     })?;
-    Ok(Some(InputTable::from_csv_text(&text, path)?))
+    Ok(Some((path, bytes)))
 }
 
-/// The text of the sealed `memfd` at descriptor `fd`, which this process then closes.
-fn read_sealed(fd: libc::c_int) -> anyhow::Result<String> {
+/// The content of the sealed `memfd` at descriptor `fd`, which this process then closes.
+fn read_sealed(fd: libc::c_int) -> anyhow::Result<Vec<u8>> {
     // SAFETY: F_GET_SEALS only reads the seals of `fd` (an error when it is not open or not a
     // memfd that allows sealing).
     let seals = unsafe { libc::fcntl(fd, libc::F_GET_SEALS) };
@@ -145,7 +160,7 @@ fn read_sealed(fd: libc::c_int) -> anyhow::Result<String> {
     let mut bytes = vec![0; usize::try_from(len)?];
     // At offset 0 whatever the shared file offset (the master's write moved it).
     file.read_exact_at(&mut bytes, 0)?;
-    Ok(String::from_utf8(bytes)?)
+    Ok(bytes)
 }
 
 #[cfg(test)]
@@ -163,15 +178,21 @@ mod tests {
     #[test]
     fn the_workers_read_the_text_the_master_passed_and_nobody_can_change_it() {
         let text = "time,u\n0,1\n0.5,2\n";
-        let passed = PassedInput::new(text).unwrap();
+        let passed = PassedInput::new(text.as_bytes()).unwrap();
         let fd: libc::c_int = passed.args()[1].to_str().unwrap().parse().unwrap();
         assert!(fd >= LOWEST_FD);
         // SAFETY: F_GETFD of the descriptor `passed` owns.
         let flags = unsafe { libc::fcntl(fd, libc::F_GETFD) };
         assert_eq!(flags & libc::FD_CLOEXEC, 0, "inherited across exec");
         // Two workers each read it whole, whatever the file offset.
-        assert_eq!(read_sealed(inherited_copy(&passed)).unwrap(), text);
-        assert_eq!(read_sealed(inherited_copy(&passed)).unwrap(), text);
+        assert_eq!(
+            read_sealed(inherited_copy(&passed)).unwrap(),
+            text.as_bytes()
+        );
+        assert_eq!(
+            read_sealed(inherited_copy(&passed)).unwrap(),
+            text.as_bytes()
+        );
         // Writing (as a hostile FMU in a worker might) and resizing are refused.
         let copy = inherited_copy(&passed);
         // SAFETY: the copy is this test's.
@@ -179,7 +200,10 @@ mod tests {
         let write = file.write_at(b"x", 0).unwrap_err();
         assert_eq!(write.raw_os_error(), Some(libc::EPERM), "{write}");
         assert!(file.set_len(1).is_err());
-        assert_eq!(read_sealed(inherited_copy(&passed)).unwrap(), text);
+        assert_eq!(
+            read_sealed(inherited_copy(&passed)).unwrap(),
+            text.as_bytes()
+        );
         let table = receive(
             Some(Path::new("in.csv")),
             &InputFdArg {

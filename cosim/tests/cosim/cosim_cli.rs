@@ -16,6 +16,25 @@ pub fn cosim(args: &[&str]) -> (Option<i32>, String, String) {
     )
 }
 
+/// Runs `command` with its standard input a pipe that carries `text` once and then ends
+/// (what `cmd | cosim … /dev/stdin` or `<(cmd)` give cosim: a stream only one reader can
+/// read, once); returns its output.
+pub fn with_piped_stdin(command: &mut Command, text: &str) -> Output {
+    use std::io::Write;
+    let mut child = command
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stdin = child.stdin.take().unwrap();
+    let text = text.to_owned();
+    let writer = std::thread::spawn(move || stdin.write_all(text.as_bytes()));
+    let output = child.wait_with_output().unwrap();
+    writer.join().unwrap().unwrap();
+    output
+}
+
 /// Runs `command`, killing it and failing the test if it takes longer than `limit`; returns
 /// its output and how long it ran.
 pub fn within(limit: Duration, command: &mut Command) -> (Output, Duration) {

@@ -132,6 +132,58 @@ fn an_isolated_ilc_run_equals_the_in_process_run_bit_for_bit() {
     assert!(error_l1(rows[2]) < error_l1(rows[0]), "{summary}");
 }
 
+#[test]
+fn an_isolated_ilc_run_takes_its_trajectory_from_a_pipe_as_in_process_from_the_file() {
+    let Some(fmu) = test_support::two_link_arm(module_path!()) else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    // The paper's q_d over 0.25 s, which starts away from rest (q_d(0) = (-1, 1)): the
+    // plant's initial state comes from it.
+    let file = crate::cosim_cli::short_trajectory(dir.path());
+    let trajectory = std::fs::read_to_string(&file).unwrap();
+    let ilc = |out: &str, from: &Path, extra: &[&str]| {
+        let mut command = Command::new(env!("CARGO_BIN_EXE_cosim"));
+        command
+            .arg("ilc")
+            .arg("--fmu")
+            .arg(&fmu)
+            .args(["--trials", "3", "--out", out, "--trajectory"])
+            .arg(from)
+            .args(extra)
+            .current_dir(dir.path());
+        command
+    };
+    let files = |out: &str, output: Output| {
+        let stderr = String::from_utf8_lossy(&output.stderr).into_owned();
+        assert_eq!(output.status.code(), Some(0), "{stderr}");
+        let read = |file: &str| std::fs::read(dir.path().join(out).join(file)).unwrap();
+        (read("summary.csv"), read("memory.json"))
+    };
+    let in_process = files("in", ilc("in", &file, &[]).output().unwrap());
+    // The master reads the pipe once and passes it to the plant's worker (before, the worker
+    // read /dev/stdin again, its /dev/null: `trajectory CSV /dev/stdin, line 1: missing
+    // column `time``).
+    let isolated = files(
+        "iso",
+        crate::cosim_cli::with_piped_stdin(
+            &mut ilc(
+                "iso",
+                Path::new("/dev/stdin"),
+                &["--isolate", "--call-timeout", "30"],
+            ),
+            &trajectory,
+        ),
+    );
+    assert_eq!(isolated.0, in_process.0, "summary.csv differs");
+    assert_eq!(isolated.1, in_process.1, "memory.json differs");
+    let memory = String::from_utf8(isolated.1).unwrap();
+    assert!(
+        memory.contains("csv: 2 joints, 26 rows, T = 0.25 s"),
+        "{memory}"
+    );
+}
+
 /// `cosim ilc --isolate extra` on the Stub arm compiled with `switch` from trial 2 on:
 /// asserts exit status 1, an error of trial 2 naming the FMU, and trial 1 kept with nothing
 /// left behind; returns stderr and how long the run took.

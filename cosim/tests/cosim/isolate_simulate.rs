@@ -194,9 +194,8 @@ fn an_abort_in_free_instance_after_a_complete_isolated_run_keeps_the_results() {
 }
 
 /// `cosim simulate fmu --stop 0.1 --step 0.01 --out OUT --input /dev/stdin extra` in `dir`
-/// (TMPDIR `dir/tmp`), its standard input a pipe that carries `csv` and then ends: what a
-/// user's `cmd | cosim simulate … --input /dev/stdin` or `--input <(cmd)` gives cosim, a
-/// stream that only one reader can read, once. Exit status and stderr.
+/// (TMPDIR `dir/tmp`), its standard input a pipe that carries `csv` once
+/// ([`crate::cosim_cli::with_piped_stdin`]). Exit status and stderr.
 fn simulate_piped(
     fmu: &Path,
     dir: &Path,
@@ -204,28 +203,18 @@ fn simulate_piped(
     csv: &str,
     extra: &[&str],
 ) -> (Option<i32>, String) {
-    use std::io::Write;
     std::fs::create_dir_all(dir.join("tmp")).unwrap();
-    let mut command = Command::new(env!("CARGO_BIN_EXE_cosim"));
-    command
-        .env("TMPDIR", dir.join("tmp"))
-        .arg("simulate")
-        .arg(fmu)
-        .args(["--stop", "0.1", "--step", "0.01", "--out", out])
-        .args(["--input", "/dev/stdin"])
-        .args(extra)
-        .current_dir(dir)
-        .stdin(std::process::Stdio::piped());
-    let mut child = command
-        .stdout(std::process::Stdio::piped())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    let mut stdin = child.stdin.take().unwrap();
-    let text = csv.to_owned();
-    let writer = std::thread::spawn(move || stdin.write_all(text.as_bytes()));
-    let output = child.wait_with_output().unwrap();
-    writer.join().unwrap().unwrap();
+    let output = crate::cosim_cli::with_piped_stdin(
+        Command::new(env!("CARGO_BIN_EXE_cosim"))
+            .env("TMPDIR", dir.join("tmp"))
+            .arg("simulate")
+            .arg(fmu)
+            .args(["--stop", "0.1", "--step", "0.01", "--out", out])
+            .args(["--input", "/dev/stdin"])
+            .args(extra)
+            .current_dir(dir),
+        csv,
+    );
     (
         output.status.code(),
         String::from_utf8_lossy(&output.stderr).into_owned(),
