@@ -224,3 +224,108 @@ fn an_fmu_that_ends_its_process_without_at_exit_hooks_is_caught_only_isolated() 
     let partial = std::fs::read_to_string(dir.path().join("iso.csv.partial")).unwrap();
     assert_eq!(partial.lines().count(), 7, "{partial}");
 }
+
+/// `cosim simulate fmu --stop 0.1 --step 0.01 --out OUT --input /dev/stdin extra` in `dir`
+/// (TMPDIR `dir/tmp`), its standard input a pipe that carries `csv` once
+/// ([`crate::cosim_cli::with_piped_stdin`]). Exit status and stderr.
+fn simulate_piped(
+    fmu: &Path,
+    dir: &Path,
+    out: &str,
+    csv: &str,
+    extra: &[&str],
+) -> (Option<i32>, String) {
+    std::fs::create_dir_all(dir.join("tmp")).unwrap();
+    let output = crate::cosim_cli::with_piped_stdin(
+        Command::new(env!("CARGO_BIN_EXE_cosim"))
+            .env("TMPDIR", dir.join("tmp"))
+            .arg("simulate")
+            .arg(fmu)
+            .args(["--stop", "0.1", "--step", "0.01", "--out", out])
+            .args(["--input", "/dev/stdin"])
+            .args(extra)
+            .current_dir(dir),
+        csv,
+    );
+    (
+        output.status.code(),
+        String::from_utf8_lossy(&output.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn an_isolated_run_takes_its_input_from_a_pipe_as_in_process_from_the_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let fmu = stub_fmu_with(dir.path(), "Stub.fmu", &stub_description(), stub_library());
+    // u steps from 1 to 3 at t = 0.05 (the later of two rows at one time applies), x' = 2 u:
+    // x(0.1) = 0.05 · 2 + 0.05 · 6 = 0.4.
+    let csv = "time,u\n0,1\n0.05,1\n0.05,3\n1,3\n";
+    std::fs::write(dir.path().join("u.csv"), csv).unwrap();
+    let (status, stderr) = simulate(
+        &fmu,
+        dir.path(),
+        "in.csv",
+        &["--input", "u.csv", "--param", "k=2"],
+    );
+    assert_eq!(status, Some(0), "{stderr}");
+    // The master reads the pipe once and passes the text to its worker (before, the worker
+    // read /dev/stdin again, its own /dev/null: `the file is empty (no header)`).
+    let (status, stderr) = simulate_piped(
+        &fmu,
+        dir.path(),
+        "iso.csv",
+        csv,
+        &["--param", "k=2", "--isolate"],
+    );
+    assert_eq!(status, Some(0), "{stderr}");
+    let read = |name: &str| std::fs::read_to_string(dir.path().join(name)).unwrap();
+    assert_eq!(read("iso.csv"), read("in.csv"));
+    let result = read("iso.csv");
+    let (t, x) = result.lines().last().unwrap().split_once(',').unwrap();
+    let (t, x): (f64, f64) = (t.parse().unwrap(), x.parse().unwrap());
+    assert!(
+        (t - 0.1).abs() < 1e-12 && (x - 0.4).abs() < 1e-12,
+        "{result}"
+    );
+    // A malformed table is refused by the master, naming the stream, before any worker.
+    let (status, stderr) = simulate_piped(
+        &fmu,
+        dir.path(),
+        "bad.csv",
+        "time,u\n0,1\n0.1,x\n",
+        &["--isolate"],
+    );
+    assert_eq!(status, Some(1), "{stderr}");
+    assert!(stderr.contains("input file /dev/stdin, line 3"), "{stderr}");
+    let left: Vec<_> = std::fs::read_dir(dir.path().join("tmp")).unwrap().collect();
+    assert!(left.is_empty(), "left in TMPDIR: {left:?}");
+}
+
+/// The lines of `stderr` that log a model-description finding of rule `rule`.
+pub(crate) fn finding_lines<'a>(stderr: &'a str, rule: &str) -> Vec<&'a str> {
+    stderr
+        .lines()
+        .filter(|l| l.starts_with("[WARN ") && l.contains(&format!("[rule {rule},")))
+        .collect()
+}
+
+#[test]
+fn an_isolated_run_logs_each_finding_once_as_in_process() {
+    let dir = tempfile::tempdir().unwrap();
+    let description = crate::importer_findings::missing_initial_unknown();
+    let fmu = stub_fmu_with(dir.path(), "Finding.fmu", &description, stub_library());
+    let mut counts = Vec::new();
+    for extra in [&[][..], &["--isolate"]] {
+        let (status, stderr) = simulate(&fmu, dir.path(), "out.csv", extra);
+        assert_eq!(status, Some(0), "{stderr}");
+        let lines = finding_lines(&stderr, "initial-unknowns-complete");
+        assert!(
+            lines
+                .iter()
+                .all(|l| l.contains("Finding.fmu") && l.contains("variable 'x'")),
+            "{stderr}"
+        );
+        counts.push(lines.len());
+    }
+    assert_eq!(counts, [1, 1], "in process, isolated");
+}
