@@ -23,7 +23,7 @@ use cosim::master::{
     MeasurementNoise, Restart, SensitivityModel, TrialOutcome,
 };
 use cosim::sweep::Target;
-use fmi_import::Fmu;
+use fmi_import::{Fmu, OpenOptions};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use result_files::{is_sampled_trial, ResultsDir, SummaryColumns, SummaryRow};
 use std::collections::BTreeMap;
@@ -213,9 +213,15 @@ impl IlcArgs {
         trajectory: Arc<dyn Trajectory>,
     ) -> anyhow::Result<(SensitivityModel, Vec<(String, String)>)> {
         let (path, own) = self.model_fmu();
+        // The model's worker opens the plant's FMU after the plant's worker logged its
+        // findings: once is enough.
+        let quiet = OpenOptions {
+            quiet: plant.is_none() && !own,
+            ..OpenOptions::default()
+        };
         let model = match plant {
             Some(plant) if !own => plant.clone(),
-            _ => Fmu::open(path)
+            _ => Fmu::open_with(path, &quiet)
                 .with_context(|| format!("cannot open the model FMU {}", path.display()))?,
         };
         let method = self.finite_difference();
@@ -244,11 +250,6 @@ fn progress(trials: u64, done: u64) -> ProgressBar {
     bar.set_prefix("ilc");
     bar.set_position(done);
     bar
-}
-
-/// The trajectory from `--trajectory` or the paper's.
-pub(super) fn trajectory(path: Option<&Path>) -> anyhow::Result<Arc<dyn Trajectory>> {
-    Ok(read_trajectory(path)?.0)
 }
 
 /// A trajectory with the bytes of the `--trajectory` file it was read from, if any.
@@ -345,7 +346,7 @@ pub fn run(args: &IlcArgs, laws: &Laws) -> anyhow::Result<super::Outcome> {
             Some((Box::new(model), records))
         }
         (true, true) => {
-            let (model, records) = super::isolate_model::spawn(args)?;
+            let (model, records) = super::isolate_model::spawn(args, trajectory_bytes.as_deref())?;
             Some((Box::new(model), records))
         }
     };

@@ -21,6 +21,7 @@ use result_files::ColumnKind;
 use serde::{Deserialize, Serialize};
 use slave_host::isolate::{IsolatedSlave, Isolation, WorkerChannel};
 use std::ffi::OsString;
+use std::sync::Arc;
 use std::time::Duration;
 
 /// The name of the hidden worker subcommand.
@@ -117,14 +118,23 @@ pub struct SimulateWorkerArgs {
     input: InputFdArg,
 }
 
-/// `cosim __fmu-worker ilc ARGS [--input-fd FD]`: the master's arguments, and where it passed
-/// the `--trajectory` file it read.
+/// `cosim __fmu-worker ilc ARGS [--input-fd FD]` (and `cosim __model-worker ilc …`): the
+/// master's arguments, and where it passed the `--trajectory` file it read.
 #[derive(Debug, Args)]
 pub struct IlcWorkerArgs {
     #[command(flatten)]
-    ilc: IlcArgs,
+    pub(super) ilc: IlcArgs,
     #[command(flatten)]
-    input: InputFdArg,
+    pub(super) input: InputFdArg,
+}
+
+impl IlcWorkerArgs {
+    /// The trajectory of the master's `--trajectory` file as it passed it, or the paper's.
+    pub(super) fn trajectory(&self) -> anyhow::Result<Arc<dyn Trajectory>> {
+        let path = self.ilc.trajectory.as_deref();
+        let read = received("--trajectory", path, &self.input)?;
+        super::ilc::parse_trajectory(read.as_ref().map(|(path, bytes)| (*path, bytes.as_slice())))
+    }
 }
 
 /// What the worker of `cosim simulate` tells the master.
@@ -219,9 +229,7 @@ fn ilc_worker(
     worker: &IlcWorkerArgs,
 ) -> anyhow::Result<(cosim::master::FmuSlave, Vec<(String, String)>)> {
     let args = &worker.ilc;
-    let read = received("--trajectory", args.trajectory.as_deref(), &worker.input)?;
-    let trajectory =
-        super::ilc::parse_trajectory(read.as_ref().map(|(path, bytes)| (*path, bytes.as_slice())))?;
+    let trajectory = worker.trajectory()?;
     let config = args.plant_config()?;
     let fmu = fmi_import::Fmu::open(&args.fmu)
         .with_context(|| format!("cannot open FMU {}", args.fmu.display()))?;

@@ -12,13 +12,15 @@
 //! bit for bit. `--call-timeout` applies to each linearisation.
 
 use super::ilc::IlcArgs;
+use super::isolate::IlcWorkerArgs;
+use super::passed_input::PassedInput;
 use super::sweep::SweepArgs;
 use anyhow::Context;
 use clap::{Args, Subcommand};
 use controller::Sensitivity;
 use cosim::master::{Laws, Linearisation, Linearise, MasterError, SensitivityModel};
 use cosim::sweep::set_model;
-use fmi_import::Fmu;
+use fmi_import::{Fmu, OpenOptions};
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 use slave_host::isolate::{IsolatedService, Isolation, ServiceChannel};
@@ -38,8 +40,8 @@ const SET_UP: &str = "the set-up of the model (opening the FMU, checking its par
 /// The commands a model worker serves the model of.
 #[derive(Debug, Subcommand)]
 pub enum ModelWorkerCommand {
-    /// The model of `cosim ilc ARGS`'s law.
-    Ilc(Box<IlcArgs>),
+    /// The model of `cosim ilc ARGS`'s law (with the `--trajectory` the master passed).
+    Ilc(Box<IlcWorkerArgs>),
     /// The model of the law of one set of `cosim sweep ARGS --isolate`.
     Sweep(Box<SweepModelArgs>),
 }
@@ -66,16 +68,23 @@ pub(super) struct IsolatedModel {
     service: IsolatedService,
 }
 
-/// Starts the model's worker of `cosim ilc`; returns it with what the memory records of the
-/// model.
-pub(super) fn spawn(args: &IlcArgs) -> anyhow::Result<(IsolatedModel, Vec<(String, String)>)> {
+/// Starts the model's worker of `cosim ilc`, passing it the bytes of the `--trajectory` file
+/// the master read; returns it with what the memory records of the model.
+pub(super) fn spawn(
+    args: &IlcArgs,
+    trajectory: Option<&[u8]>,
+) -> anyhow::Result<(IsolatedModel, Vec<(String, String)>)> {
     let isolation = args.isolation.isolation()?;
+    let passed = trajectory.map(PassedInput::new).transpose()?;
     let worker_args: Vec<OsString> = std::iter::once(OsString::from(MODEL_WORKER_COMMAND))
         .chain(std::env::args_os().skip(1))
+        .chain(passed.iter().flat_map(PassedInput::args))
         .collect();
     let (fmu, _) = args.model_fmu();
     let (service, greeting): (_, ModelGreeting) =
         IsolatedService::spawn(&isolation, &worker_args, fmu, SET_UP)?;
+    // The worker has greeted: it has read the trajectory.
+    drop(passed);
     Ok((IsolatedModel { service }, greeting.records))
 }
 
@@ -137,8 +146,9 @@ impl AsRef<[f64]> for Matrix {
 pub fn worker(command: &ModelWorkerCommand, laws: &Laws) -> anyhow::Result<()> {
     let channel = ServiceChannel::take_stdio().context("the model worker's pipes")?;
     let model = match command {
-        ModelWorkerCommand::Ilc(args) => super::ilc::trajectory(args.trajectory.as_deref())
-            .and_then(|t| args.sensitivity_model(None, t)),
+        ModelWorkerCommand::Ilc(args) => args
+            .trajectory()
+            .and_then(|t| args.ilc.sensitivity_model(None, t)),
         ModelWorkerCommand::Sweep(args) => sweep_set_model(args, laws).map(|m| (m, Vec::new())),
     };
     let served = match model {
@@ -169,7 +179,13 @@ pub fn worker(command: &ModelWorkerCommand, laws: &Laws) -> anyhow::Result<()> {
 /// the FMU this worker opens, and the set's model built as in process ([`set_model`]).
 fn sweep_set_model(args: &SweepModelArgs, laws: &Laws) -> anyhow::Result<SensitivityModel> {
     let path = &args.sweep.fmu;
-    let fmu = Fmu::open(path).with_context(|| format!("cannot open FMU {}", path.display()))?;
+    // The sweep's process logged the FMU's findings.
+    let quiet = OpenOptions {
+        quiet: true,
+        ..OpenOptions::default()
+    };
+    let fmu = Fmu::open_with(path, &quiet)
+        .with_context(|| format!("cannot open FMU {}", path.display()))?;
     let plan = super::sweep::plan(&args.sweep, fmu.described(), laws)?;
     let config = plan.set_config(args.set).map_err(anyhow::Error::msg)?;
     Ok(set_model(&fmu, &config)?)

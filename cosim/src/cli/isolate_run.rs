@@ -177,8 +177,13 @@ pub struct SweepPlantArgs {
 /// The worker's slave of `cosim sweep --isolate`: the set's plant as [`set_plant`] sets it up
 /// in process.
 pub(super) fn sweep_plant_worker(args: &SweepPlantArgs) -> anyhow::Result<FmuSlave> {
-    let fmu =
-        Fmu::open(&args.fmu).with_context(|| format!("cannot open FMU {}", args.fmu.display()))?;
+    // The sweep's process logged the FMU's findings.
+    let quiet = OpenOptions {
+        quiet: true,
+        ..OpenOptions::default()
+    };
+    let fmu = Fmu::open_with(&args.fmu, &quiet)
+        .with_context(|| format!("cannot open FMU {}", args.fmu.display()))?;
     let config = ArmIlcConfig {
         friction: args.friction.clone(),
         parameters: args.params.clone(),

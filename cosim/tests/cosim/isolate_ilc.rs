@@ -160,28 +160,36 @@ fn an_isolated_ilc_run_takes_its_trajectory_from_a_pipe_as_in_process_from_the_f
         let read = |file: &str| std::fs::read(dir.path().join(out).join(file)).unwrap();
         (read("summary.csv"), read("memory.json"))
     };
-    let in_process = files("in", ilc("in", &file, &[]).output().unwrap());
-    // The master reads the pipe once and passes it to the plant's worker (before, the worker
-    // read /dev/stdin again, its /dev/null: `trajectory CSV /dev/stdin, line 1: missing
-    // column `time``).
-    let isolated = files(
-        "iso",
-        crate::cosim_cli::with_piped_stdin(
-            &mut ilc(
-                "iso",
-                Path::new("/dev/stdin"),
-                &["--isolate", "--call-timeout", "30"],
+    // With the paper's law only the plant's worker needs the trajectory; norm-optimal ILC's
+    // model worker too (its G is about the same trajectory).
+    for law in ["pd", "norm-optimal"] {
+        let (in_dir, iso_dir) = (format!("in-{law}"), format!("iso-{law}"));
+        let in_process = files(
+            &in_dir,
+            ilc(&in_dir, &file, &["--law", law]).output().unwrap(),
+        );
+        // The master reads the pipe once and passes it to its workers (before, the plant's
+        // worker read /dev/stdin again, its /dev/null: `trajectory CSV /dev/stdin, line 1:
+        // missing column `time``).
+        let isolated = files(
+            &iso_dir,
+            crate::cosim_cli::with_piped_stdin(
+                &mut ilc(
+                    &iso_dir,
+                    Path::new("/dev/stdin"),
+                    &["--law", law, "--isolate", "--call-timeout", "30"],
+                ),
+                &trajectory,
             ),
-            &trajectory,
-        ),
-    );
-    assert_eq!(isolated.0, in_process.0, "summary.csv differs");
-    assert_eq!(isolated.1, in_process.1, "memory.json differs");
-    let memory = String::from_utf8(isolated.1).unwrap();
-    assert!(
-        memory.contains("csv: 2 joints, 26 rows, T = 0.25 s"),
-        "{memory}"
-    );
+        );
+        assert_eq!(isolated.0, in_process.0, "{law}: summary.csv differs");
+        assert_eq!(isolated.1, in_process.1, "{law}: memory.json differs");
+        let memory = String::from_utf8(isolated.1).unwrap();
+        assert!(
+            memory.contains("csv: 2 joints, 26 rows, T = 0.25 s"),
+            "{law}: {memory}"
+        );
+    }
 }
 
 /// `cosim ilc --isolate extra` on the Stub arm compiled with `switch` from trial 2 on:

@@ -10,7 +10,7 @@ use std::path::Path;
 use std::process::{Command, Output};
 use std::time::Duration;
 
-use test_support::stub::{compile_stub, stub_arm_description, stub_fmu_with};
+use test_support::stub::{compile_stub, stub_arm_description, stub_fmu_with, stub_library};
 
 /// `cosim sweep --fmu FMU --out OUT extra` in `dir` with TMPDIR `dir/tmp`, ended by the test
 /// (and failed) if it runs longer than a minute.
@@ -383,4 +383,51 @@ fn a_set_whose_plant_fails_to_end_keeps_its_results() {
             assert_eq!(reduction, last / first, "{out}: {csv}");
         }
     }
+}
+
+#[test]
+fn an_isolated_sweep_logs_each_finding_once_as_in_process() {
+    // The Stub arm with q1 `calculated` but missing from InitialUnknowns: a warning.
+    let dir = tempfile::tempdir().unwrap();
+    let description = stub_arm_description().replacen(
+        r#"causality="output" variability="continuous" initial="exact"><Real start="0"/>"#,
+        r#"causality="output" variability="continuous" initial="calculated"><Real/>"#,
+        1,
+    );
+    let fmu = stub_fmu_with(dir.path(), "Arm.fmu", &description, stub_library());
+    let args = [
+        "--friction",
+        "normal",
+        "--step",
+        "0.01",
+        "--trials",
+        "2",
+        "--param",
+        "dq2_0=0,0.5,1",
+    ];
+    let mut counts = Vec::new();
+    for extra in [
+        &[][..],
+        &["--isolate"],
+        &["--isolate", "--law", "norm-optimal"],
+    ] {
+        let all: Vec<&str> = args.iter().chain(extra).copied().collect();
+        let output = sweep(&fmu, dir.path(), "out", &all);
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(0), "{extra:?}: {stderr}");
+        let lines = crate::isolate_simulate::finding_lines(&stderr, "initial-unknowns-complete");
+        assert!(
+            lines
+                .iter()
+                .all(|l| l.contains("Arm.fmu") && l.contains("variable 'q1'")),
+            "{stderr}"
+        );
+        counts.push(lines.len());
+    }
+    // Each set's plant worker (and model worker) logged it again: 4 and 7 lines.
+    assert_eq!(
+        counts,
+        [1, 1, 1],
+        "in process, isolated, isolated norm-optimal"
+    );
 }
