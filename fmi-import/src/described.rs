@@ -30,6 +30,11 @@ impl Described {
         &self.description
     }
 
+    /// The model description, the index dropped.
+    pub fn into_model_description(self) -> ModelDescription {
+        self.description
+    }
+
     /// The variable with this name, or an error naming it.
     pub fn variable(&self, name: &str) -> Result<&ScalarVariable> {
         let position = self.index.position(&self.description, name)?;

@@ -23,7 +23,7 @@ use controller::IlcSettings;
 use cosim::master::{ArmIlcConfig, EndingSlave, FmuSlave, Friction, Linearise, Restart};
 use cosim::sweep::{set_name, set_plant, SetHost};
 use cosim::system::{ComponentSlave, RunOptions, SystemSetup, SystemSlave};
-use fmi_import::{inspect, Fmu, OpenOptions};
+use fmi_import::{inspect, Fmu, Inspection, OpenOptions};
 use model_description::ModelDescription;
 use slave_host::isolate::{IsolatedSlave, Isolation};
 use ssp::Ssp;
@@ -44,8 +44,9 @@ pub struct RunWorkerArgs {
 }
 
 /// The model description of every component of `ssp`, each FMU read once with `options`,
-/// without loading any library; `own` is the FMU of one component, opened already, whose
-/// description is taken from it.
+/// without loading any library (but refused, naming the component, when its library could
+/// not be loaded); `own` is the FMU of one component, opened already, whose description is
+/// taken from it.
 fn descriptions(
     ssp: &Ssp,
     own: Option<&Fmu>,
@@ -59,9 +60,12 @@ fn descriptions(
     for component in &ssp.structure.system.components {
         let path = component.path.as_path();
         if !read.contains_key(path) {
-            let inspection = inspect(path, options)
+            // Its library checked as Fmu::open checks it before loading: a component that
+            // cannot run is refused before any worker starts.
+            let described = inspect(path, options)
+                .and_then(Inspection::into_described)
                 .with_context(|| format!("component '{}' ({})", component.name, path.display()))?;
-            read.insert(path, inspection.description);
+            read.insert(path, described.into_model_description());
         }
         all.push(read[path].clone());
     }

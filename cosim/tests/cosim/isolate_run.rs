@@ -419,3 +419,37 @@ fn an_isolated_run_logs_each_components_findings_once_as_in_process() {
     // Before, each worker logged both descriptions again: (3, 3) isolated.
     assert_eq!(counts, [(1, 1), (1, 1)], "in process, isolated");
 }
+
+#[test]
+fn a_component_whose_library_is_cut_short_is_refused_before_any_worker_starts() {
+    let dir = tempfile::tempdir().unwrap();
+    let full = stub_library();
+    let system = stub_system(dir.path(), &stub_description(), &full[..full.len() / 2]);
+    // A's library marks that a process loaded it: A's worker, had it been started.
+    let marker = dir.path().join("a-loaded");
+    let define = format!("-DSTUB_CONSTRUCTOR_FILE=\"{}\"", marker.display());
+    let resources = dir.path().join("resources");
+    stub_fmu_with(
+        &resources,
+        "a.fmu",
+        &stub_description(),
+        &compile_stub(&[&define]),
+    );
+    let (output, _) = run(&system, dir.path(), "out.csv", &["--isolate"]);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    // The master read B's library as an ELF file and refused it; no worker was spawned, so
+    // no worker's set-up is named.
+    assert!(
+        stderr.contains("component 'B'")
+            && stderr.contains("shared library binaries/linux64/Stub.so")
+            && stderr.contains("cannot be used")
+            && !stderr.contains("isolated process"),
+        "{stderr}"
+    );
+    assert!(!dir.path().join("out.csv.partial").exists());
+    assert!(
+        !marker.exists(),
+        "A's worker was started (and loaded A's library)"
+    );
+}
