@@ -4,14 +4,14 @@
 //! `FILE.partial` as they are computed, renamed to `FILE` when the run completes; with
 //! `--isolate` each component runs in a worker process of its own (`isolate_run`).
 
-use super::simulate::{refuse_non_finite, simulate_to_file, write_output};
+use super::simulate::{refuse_non_finite, simulate_to_file, simulate_to_stdout};
 use super::values::{finite, positive};
 use anyhow::Context;
 use clap::Args;
-use cosim::master::{simulate, InputTable};
+use cosim::master::InputTable;
 use cosim::system::{open_fmus, Algorithm, RunOptions, SystemSetup, SystemSlave};
 use fmi_import::Fmu;
-use result_files::{write_result_csv, ColumnKind, RealFormat};
+use result_files::{ColumnKind, RealFormat};
 use std::path::PathBuf;
 
 /// Arguments of `cosim run`.
@@ -120,17 +120,11 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         .collect();
     let format = RealFormat::from_digits(args.digits);
     let (input, spec) = (options.input.as_ref(), &setup.spec);
-    let rows = match args.out.as_deref() {
-        Some(path) => simulate_to_file(&mut slave, input, spec, path, &names, &kinds, format)
-            .with_context(cannot)?,
-        None => {
-            let rows = simulate(&mut slave, input, spec).with_context(cannot)?;
-            write_output(None, |out| {
-                write_result_csv(out, &names, &kinds, &rows, format)
-            })?;
-            rows
-        }
-    };
+    let found = match args.out.as_deref() {
+        Some(path) => simulate_to_file(&mut slave, input, spec, path, &names, &kinds, format),
+        None => simulate_to_stdout(&mut slave, input, spec, &names, &kinds, format),
+    }
+    .with_context(cannot)?;
     // The results are complete before the components are terminated: a failure (or a
     // crash) there is reported without losing them.
     let shown = args
@@ -140,7 +134,7 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     slave.terminate().with_context(|| {
         format!("the simulation completed and its results are in {shown}, but ending it failed")
     })?;
-    refuse_non_finite(&names, &rows, args.allow_non_finite)
+    refuse_non_finite(found, args.allow_non_finite)
 }
 
 /// The system of `ssp` with its components in this process.

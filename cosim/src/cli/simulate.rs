@@ -9,7 +9,7 @@ use clap::Args;
 use cosim::master::input::InputKind;
 use cosim::master::{
     first_non_finite, recorded_variables, simulate, simulate_with, EndingSlave, FmuSlave,
-    InputTable, Restart, SimulationSpec, Slave, SlaveSetup,
+    InputTable, NonFinite, NonFiniteScan, Restart, SimulationSpec, Slave, SlaveSetup,
 };
 use fmi_import::{Fmu, OpenOptions};
 use model_description::{Variability, VariableKind};
@@ -101,15 +101,9 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     let (slave, input, spec, names, kinds) =
         (&mut **slave, input.as_ref(), *spec, &*names, &*kinds);
     let format = RealFormat::from_digits(args.digits);
-    let rows = match args.out.as_deref() {
+    let found = match args.out.as_deref() {
         Some(path) => simulate_to_file(slave, input, &spec, path, names, kinds, format)?,
-        None => {
-            let rows = simulate(slave, input, &spec)?;
-            write_output(None, |out| {
-                write_result_csv(out, names, kinds, &rows, format)
-            })?;
-            rows
-        }
+        None => simulate_to_stdout(slave, input, &spec, names, kinds, format)?,
     };
     // The results are complete on disk before the FMU is terminated and freed: a failure
     // (or a crash) there is reported without losing them.
@@ -123,17 +117,13 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         .with_context(|| {
             format!("the simulation completed and its results are in {shown}, but ending it failed")
         })?;
-    refuse_non_finite(names, &rows, args.allow_non_finite)
+    refuse_non_finite(found, args.allow_non_finite)
 }
 
-/// The error of a result whose `rows` (columns `names`) hold a NaN or ±inf, naming the first
-/// (variable and time), unless `allow` (`--allow-non-finite`); the rows are written already.
-pub(super) fn refuse_non_finite(
-    names: &[String],
-    rows: &[Vec<f64>],
-    allow: bool,
-) -> anyhow::Result<()> {
-    match first_non_finite(names, rows) {
+/// The error of a result that holds a NaN or ±inf, `found` naming the first (variable and
+/// time), unless `allow` (`--allow-non-finite`); the rows are written already.
+pub(super) fn refuse_non_finite(found: Option<NonFinite>, allow: bool) -> anyhow::Result<()> {
+    match found {
         Some(found) if !allow => Err(anyhow::anyhow!(
             "{found}; the results are written, --allow-non-finite accepts them"
         )),
@@ -141,9 +131,27 @@ pub(super) fn refuse_non_finite(
     }
 }
 
+/// Simulates and writes the rows to standard output at the end; returns the first
+/// non-finite value written, if any.
+pub(super) fn simulate_to_stdout(
+    slave: &mut dyn Slave,
+    input: Option<&InputTable>,
+    spec: &SimulationSpec,
+    names: &[String],
+    kinds: &[ColumnKind],
+    format: RealFormat,
+) -> anyhow::Result<Option<NonFinite>> {
+    let rows = simulate(slave, input, spec)?;
+    write_output(None, |out| {
+        write_result_csv(out, names, kinds, &rows, format)
+    })?;
+    Ok(first_non_finite(names, &rows))
+}
+
 /// Simulates with each row written to `path.partial` as it is computed, renamed to `path`
-/// when the run completes (an older `path` is removed first). A failed run names the
-/// partial file that keeps its rows.
+/// when the run completes (an older `path` is removed first), keeping no row in memory.
+/// Returns the first non-finite value written, if any. A failed run names the partial file
+/// that keeps its rows.
 pub(super) fn simulate_to_file(
     slave: &mut dyn Slave,
     input: Option<&InputTable>,
@@ -152,11 +160,13 @@ pub(super) fn simulate_to_file(
     names: &[String],
     kinds: &[ColumnKind],
     format: RealFormat,
-) -> anyhow::Result<Vec<Vec<f64>>> {
+) -> anyhow::Result<Option<NonFinite>> {
     let mut file = PartialCsv::create(path, names, kinds, format)
         .with_context(|| format!("cannot write {}", partial_path(path).display()))?;
     let mut write_error = None;
-    let rows = simulate_with(slave, input, spec, &mut |row| {
+    let mut scan = NonFiniteScan::default();
+    simulate_with(slave, input, spec, &mut |row| {
+        scan.push(names, row);
         if write_error.is_none() {
             write_error = file.push(row).err();
         }
@@ -172,7 +182,7 @@ pub(super) fn simulate_to_file(
     }
     file.finish()
         .with_context(|| format!("cannot complete {}", path.display()))?;
-    Ok(rows)
+    Ok(scan.first())
 }
 
 /// A slave ready to simulate, with what the run needs to know of it.

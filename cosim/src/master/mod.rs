@@ -31,7 +31,7 @@ pub use laws::{law_params, set_law_param, LawError, LawFactory, LawSpec, Laws, L
 pub use linearise::Linearise;
 pub use mixed_refs::MixedRefs;
 pub use noise::MeasurementNoise;
-pub use non_finite::{first_non_finite, NonFinite};
+pub use non_finite::{first_non_finite, NonFinite, NonFiniteScan};
 pub use recording::{column_kind, recorded_outputs, recorded_variables, Recorded};
 pub use sensitivity::{Difference, FiniteDifference, Linearisation, SensitivityModel};
 pub use simulate::{simulate, simulate_with, SimulationSpec, MAX_STEPS};

@@ -43,16 +43,31 @@ impl fmt::Display for NonFinite {
 /// The first non-finite value of `rows` (`[t, y_1, …]`, `names[i + 1]` naming `y_i`) in row
 /// order, or `None` if all are finite.
 pub fn first_non_finite(names: &[String], rows: &[Vec<f64>]) -> Option<NonFinite> {
-    let mut found: Option<NonFinite> = None;
+    let mut scan = NonFiniteScan::default();
     for row in rows {
+        scan.push(names, row);
+    }
+    scan.first()
+}
+
+/// [`first_non_finite`] over rows seen one at a time (a simulation streamed to disk, whose
+/// rows are not kept).
+#[derive(Debug, Default)]
+pub struct NonFiniteScan {
+    found: Option<NonFinite>,
+}
+
+impl NonFiniteScan {
+    /// Looks at `row` (`[t, y_1, …]`, `names[i + 1]` naming `y_i`).
+    pub fn push(&mut self, names: &[String], row: &[f64]) {
         for (i, &value) in row.iter().enumerate().skip(1) {
             if value.is_finite() {
                 continue;
             }
-            match &mut found {
+            match &mut self.found {
                 Some(first) => first.count += 1,
                 None => {
-                    found = Some(NonFinite {
+                    self.found = Some(NonFinite {
                         variable: names
                             .get(i)
                             .cloned()
@@ -65,7 +80,11 @@ pub fn first_non_finite(names: &[String], rows: &[Vec<f64>]) -> Option<NonFinite
             }
         }
     }
-    found
+
+    /// The first non-finite value of the rows seen, with the count of all.
+    pub fn first(self) -> Option<NonFinite> {
+        self.found
+    }
 }
 
 #[cfg(test)]

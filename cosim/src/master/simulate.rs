@@ -116,17 +116,20 @@ pub fn simulate<S: Slave + ?Sized>(
     input: Option<&InputTable>,
     spec: &SimulationSpec,
 ) -> Result<Vec<Vec<f64>>, MasterError> {
-    simulate_with(slave, input, spec, &mut |_| {})
+    let mut rows = Vec::new();
+    simulate_with(slave, input, spec, &mut |row| rows.push(row.to_vec()))?;
+    Ok(rows)
 }
 
 /// [`simulate`], handing each row to `on_row` as soon as it is recorded (to write it to disk
-/// before the next step, so that a crash keeps it).
+/// before the next step, so that a crash keeps it) instead of keeping it: the memory a run
+/// needs does not grow with its steps. Returns the number of rows.
 pub fn simulate_with<S: Slave + ?Sized>(
     slave: &mut S,
     input: Option<&InputTable>,
     spec: &SimulationSpec,
     on_row: &mut dyn FnMut(&[f64]),
-) -> Result<Vec<Vec<f64>>, MasterError> {
+) -> Result<usize, MasterError> {
     spec.validate()?;
     let mut u = vec![0.0; slave.n_inputs()];
     let failed = |operation, k: usize, t: f64| {
@@ -138,17 +141,19 @@ pub fn simulate_with<S: Slave + ?Sized>(
             source,
         }
     };
-    let mut rows = Vec::new();
+    let mut rows = 0;
+    let mut row = vec![f64::NAN; 1 + slave.n_outputs()];
     let mut record = |slave: &mut S, t: f64, k: usize| -> Result<(), MasterError> {
-        // NaN, not 0: an FMU that reports success without writing an output is noticed
-        // (see `non_finite`) instead of recording zeros that look like results.
-        let mut row = vec![f64::NAN; 1 + slave.n_outputs()];
+        // NaN, not the last row's values: an FMU that reports success without writing an
+        // output is noticed (see `non_finite`) instead of recording values that look like
+        // results.
+        row.fill(f64::NAN);
         row[0] = t;
         slave
             .get_outputs(&mut row[1..])
             .map_err(failed("get_outputs", k, t))?;
         on_row(&row);
-        rows.push(row);
+        rows += 1;
         Ok(())
     };
     let mut t = spec.start;
