@@ -2,8 +2,9 @@
 //! shared [`Mapping`] after the progress words: an area the master writes a batch of
 //! requests into (the calls queued since the last answer, in the encoding of `protocol`) and
 //! an area the worker writes its answer to the batch into, each announced by a batch number
-//! in a word of its own ([`Signal`]: spinning, yielding, then a futex). A communication step
-//! is one batch and one answer, without a system call when both sides are running.
+//! in a word of its own ([`Signal`]: spinning while recent spins were answered, then a
+//! futex). A communication step is one batch and one answer, without a system call when both
+//! sides are running.
 //!
 //! Batch 1 is the set-up, empty, posted before the worker starts, which the worker answers
 //! with its greeting; the master then posts batches 2, 3, … and waits for the answer
@@ -15,7 +16,7 @@
 //! caller gives (at most [`AREA`]), and, in `proxy`, the answer's every field; it copies the
 //! answer out before reading it, so that a worker writing meanwhile cannot change it.
 
-use super::futex::Signal;
+use super::futex::{Pace, Signal};
 use super::progress;
 use super::shared::Mapping;
 use std::io;
@@ -72,19 +73,26 @@ pub(super) enum WaitFailure {
 /// One side's view of the mailbox in a shared mapping.
 pub(super) struct Mailbox {
     map: Arc<Mapping>,
+    /// How this side's recent waits ended (each side waits on one word only: the master for
+    /// answers, the worker for requests).
+    pace: Pace,
 }
 
 impl Mailbox {
     /// The mailbox of `map` (of [`LEN`] bytes).
     pub(super) fn new(map: Arc<Mapping>) -> Self {
         const { assert!(progress::BYTES <= REQUEST_BATCH) };
-        Self { map }
+        Self {
+            map,
+            pace: Pace::default(),
+        }
     }
 
     fn requests(&self) -> Signal<'_> {
         Signal {
             word: self.map.u32_at(REQUEST_BATCH),
             sleeping: self.map.u32_at(WORKER_SLEEPING),
+            pace: &self.pace,
         }
     }
 
@@ -92,6 +100,7 @@ impl Mailbox {
         Signal {
             word: self.map.u32_at(ANSWER_BATCH),
             sleeping: self.map.u32_at(MASTER_SLEEPING),
+            pace: &self.pace,
         }
     }
 
