@@ -17,7 +17,7 @@ use std::sync::atomic::{AtomicU32, Ordering};
 use std::time::{Duration, Instant};
 
 /// How long a wait spins before it sleeps (when its [`Pace`] lets it spin).
-pub(super) const SPIN: Duration = Duration::from_micros(20);
+pub(super) const SPIN: Duration = Duration::from_micros(50);
 /// The most waits in a row that sleep at once, without spinning first.
 const MOST_SKIPPED: u32 = 255;
 
