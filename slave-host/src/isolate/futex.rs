@@ -5,32 +5,51 @@
 //! that changes the word wakes the futex only when the waiter said it sleeps, so a step whose
 //! answer comes quickly makes no system call.
 //!
-//! The spin pays only while the other side runs on a core of its own. On a loaded machine it
-//! often does not (it waits for a core, or sleeps itself), and a waiter that spins or yields
-//! then holds a core and loses its share of the processor to no purpose. So each waiting side
-//! remembers how its recent spins ended ([`Pace`], in its own memory, not in the mapping):
-//! after spins that were not answered it sleeps at once for a number of waits that doubles
-//! with each further unanswered spin, and an answered spin halves it. The figures are in
-//! docs/performance.md ("The isolated FMU over shared memory").
+//! The spin pays only while the other side runs on a core of its own. On a machine with more
+//! runnable tasks than cores it often does not (it waits for a core, or sleeps itself), and a
+//! waiter that spins or yields then holds a core and loses its share of the processor to no
+//! purpose. So each waiting side remembers how its recent spins ended ([`Pace`], in its own
+//! memory, not in the mapping): after spins that were not answered while the machine was
+//! short of cores (`/proc/loadavg`, read only then) it sleeps at once for a number of waits
+//! that doubles with each further unanswered spin, spinning only [`PROBE`] between them, and
+//! an answered spin halves that number. Spins that go unanswered while a core is free (a
+//! long call, or a virtual processor the host took away, when sleeping would cost a wake-up
+//! of an idle processor) change nothing. The figures are in docs/performance.md ("Waiting
+//! that adapts to the load").
 
 use std::sync::atomic::{AtomicU32, Ordering};
+use std::sync::OnceLock;
 use std::time::{Duration, Instant};
 
-/// How long a wait spins before it sleeps (when its [`Pace`] lets it spin).
-pub(super) const SPIN: Duration = Duration::from_micros(50);
+/// How long a wait spins before it sleeps, while its spins are answered.
+pub(super) const SPIN: Duration = Duration::from_micros(200);
+/// How long a wait spins after a run of waits that slept at once (a probe).
+pub(super) const PROBE: Duration = Duration::from_micros(50);
 /// The most waits in a row that sleep at once, without spinning first.
 const MOST_SKIPPED: u32 = 255;
 
 /// What one waiting side remembers of its recent spins: whether the next wait spins first or
 /// sleeps at once. Each side has its own, in its own memory, not shared with the other
 /// process; it is only a hint, so its words are accessed relaxed.
-#[derive(Debug, Default)]
+#[derive(Debug)]
 pub(super) struct Pace {
     /// 0 while spins are answered; after unanswered spins, 2^k - 1, k growing by one with
     /// each unanswered spin and falling by one with each answered one.
     backoff: AtomicU32,
     /// How many of the coming waits still sleep at once.
     skip: AtomicU32,
+    /// Whether the machine has more runnable tasks than cores now ([`cores_short`]).
+    cores_short: fn() -> bool,
+}
+
+impl Default for Pace {
+    fn default() -> Self {
+        Self {
+            backoff: AtomicU32::new(0),
+            skip: AtomicU32::new(0),
+            cores_short,
+        }
+    }
 }
 
 impl Pace {
@@ -46,19 +65,36 @@ impl Pace {
         }
     }
 
-    /// Records how a wait that spun ended: `answered` within its spin, or not. A single
-    /// unanswered spin (the other side had a long call to make) changes nothing yet; each
-    /// further one doubles the run of waits that sleep at once, up to [`MOST_SKIPPED`].
-    fn spun(&self, answered: bool) {
-        let backoff = self.backoff.load(Ordering::Relaxed);
-        let backoff = if answered {
-            backoff / 2
+    /// How long this wait spins: [`SPIN`], or [`PROBE`] after waits that slept at once.
+    fn spin(&self) -> Duration {
+        if self.backoff.load(Ordering::Relaxed) == 0 {
+            SPIN
         } else {
-            (2 * backoff + 1).min(2 * MOST_SKIPPED + 1)
-        };
+            PROBE
+        }
+    }
+
+    /// Records a wait whose spin was answered: halves the run of waits that sleep at once.
+    fn answered(&self) {
+        let backoff = self.backoff.load(Ordering::Relaxed) / 2;
         self.backoff.store(backoff, Ordering::Relaxed);
-        let skip = if answered { 0 } else { backoff / 2 };
-        self.skip.store(skip, Ordering::Relaxed);
+        self.skip.store(0, Ordering::Relaxed);
+    }
+
+    /// Records a wait whose spin was not answered, while the machine had `cores_short` (more
+    /// runnable tasks than cores) or not. Without a core short it was a long call or a
+    /// processor the host took away, which sleeping would not have helped: nothing changes.
+    /// With one, a single such spin changes nothing yet either (the other side may have had
+    /// a long call to make); each further one doubles the run of waits that sleep at once, up
+    /// to [`MOST_SKIPPED`].
+    fn unanswered(&self, cores_short: bool) {
+        if !cores_short {
+            return;
+        }
+        let backoff = self.backoff.load(Ordering::Relaxed);
+        let backoff = (2 * backoff + 1).min(2 * MOST_SKIPPED + 1);
+        self.backoff.store(backoff, Ordering::Relaxed);
+        self.skip.store(backoff / 2, Ordering::Relaxed);
     }
 }
 
@@ -98,22 +134,22 @@ impl Signal<'_> {
             return Ok(value);
         }
         if self.pace.spins() {
-            let start = Instant::now();
+            let (start, spin) = (Instant::now(), self.pace.spin());
             let mut looks = 0u32;
             loop {
                 std::hint::spin_loop();
                 let value = self.word.load(Ordering::Acquire);
                 if value != old {
-                    self.pace.spun(true);
+                    self.pace.answered();
                     return Ok(value);
                 }
                 looks += 1;
                 // The clock is read every 64 looks.
-                if looks.is_multiple_of(64) && start.elapsed() >= SPIN {
+                if looks.is_multiple_of(64) && start.elapsed() >= spin {
                     break;
                 }
             }
-            self.pace.spun(false);
+            self.pace.unanswered((self.pace.cores_short)());
         }
         loop {
             let slice = check()?;
@@ -128,6 +164,25 @@ impl Signal<'_> {
             }
         }
     }
+}
+
+/// Whether the machine has more runnable tasks than cores now (the fourth field of
+/// `/proc/loadavg`, `RUNNING/TOTAL`, counts this task too); when that cannot be read, yes.
+fn cores_short() -> bool {
+    static CORES: OnceLock<usize> = OnceLock::new();
+    let cores = *CORES.get_or_init(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    std::fs::read_to_string("/proc/loadavg").map_or(true, |text| more_running_than(&text, cores))
+}
+
+/// Whether `loadavg` (the text of `/proc/loadavg`) counts more running tasks than `cores`;
+/// text not in that form counts as yes.
+fn more_running_than(loadavg: &str, cores: usize) -> bool {
+    let running = loadavg
+        .split_whitespace()
+        .nth(3)
+        .and_then(|field| field.split_once('/'))
+        .and_then(|(running, _)| running.parse::<usize>().ok());
+    running.is_none_or(|running| running > cores)
 }
 
 /// FUTEX_WAIT on `word` while it holds `old`, for at most `slice` (a wake, a signal or a
@@ -177,21 +232,53 @@ mod tests {
         pace.skip.load(Ordering::Relaxed) == 0
     }
 
+    /// A pace that sees the machine short of cores whenever it asks.
+    fn short_of_cores() -> Pace {
+        Pace {
+            cores_short: || true,
+            ..Pace::default()
+        }
+    }
+
+    #[test]
+    fn the_running_tasks_are_read_from_the_fourth_field_of_loadavg() {
+        assert!(more_running_than("0.77 3.59 5.25 3/234 12345\n", 2));
+        assert!(!more_running_than("0.77 3.59 5.25 2/234 12345\n", 2));
+        assert!(!more_running_than("9.00 9.00 9.00 1/234 12345\n", 2));
+        // What cannot be read counts as short of cores: the waits then adapt as if loaded.
+        assert!(more_running_than("0.77 3.59 5.25", 2));
+        assert!(more_running_than("0.77 3.59 5.25 x/234 1", 2));
+    }
+
+    #[test]
+    fn unanswered_spins_change_nothing_while_the_machine_has_a_core_free() {
+        let pace = Pace::default();
+        for _ in 0..10 {
+            pace.unanswered(false);
+            assert!(pace.spins());
+        }
+        assert_eq!(pace.backoff.load(Ordering::Relaxed), 0);
+        assert_eq!(pace.spin(), SPIN);
+    }
+
     #[test]
     fn unanswered_spins_make_waits_sleep_at_once_in_runs_that_double() {
         let pace = Pace::default();
         assert!(would_spin(&pace));
+        assert_eq!(pace.spin(), SPIN);
         // One slow answer (a long call) changes nothing.
-        pace.spun(false);
+        pace.unanswered(true);
         assert!(pace.spins());
-        // The second in a row: the next wait sleeps at once, then the one after spins.
-        pace.spun(false);
+        // The second in a row: the next wait sleeps at once, then the one after spins, as a
+        // probe, shorter.
+        pace.unanswered(true);
         assert!(!pace.spins());
         assert!(pace.spins());
+        assert_eq!(pace.spin(), PROBE);
         // Each further unanswered spin doubles the run (3, 7, …), up to MOST_SKIPPED.
         let mut runs = Vec::new();
         for _ in 0..12 {
-            pace.spun(false);
+            pace.unanswered(true);
             let mut run = 0;
             while !pace.spins() {
                 run += 1;
@@ -201,23 +288,24 @@ mod tests {
         assert_eq!(runs, [3, 7, 15, 31, 63, 127, 255, 255, 255, 255, 255, 255]);
         // An answered spin: the next wait spins again, and another unanswered one only
         // halves the run once more.
-        pace.spun(true);
+        pace.answered();
         assert!(pace.spins());
-        pace.spun(false);
+        pace.unanswered(true);
         assert_eq!(pace.skip.load(Ordering::Relaxed), MOST_SKIPPED);
         // Answered spins in a row bring it back to spinning every wait, with no run left
         // after a single unanswered one.
         for _ in 0..9 {
-            pace.spun(true);
+            pace.answered();
         }
         assert_eq!(pace.backoff.load(Ordering::Relaxed), 0);
-        pace.spun(false);
+        assert_eq!(pace.spin(), SPIN);
+        pace.unanswered(true);
         assert!(would_spin(&pace));
     }
 
     #[test]
     fn waits_answered_only_while_sleeping_make_the_next_wait_sleep_at_once() {
-        let (word, sleeping, pace) = (AtomicU32::new(0), AtomicU32::new(0), Pace::default());
+        let (word, sleeping, pace) = (AtomicU32::new(0), AtomicU32::new(0), short_of_cores());
         let signal = Signal {
             word: &word,
             sleeping: &sleeping,
@@ -256,8 +344,8 @@ mod tests {
         for asleep_at_once in [false, true] {
             let (word, sleeping, pace) = (AtomicU32::new(0), AtomicU32::new(0), Pace::default());
             if asleep_at_once {
-                pace.spun(false);
-                pace.spun(false);
+                pace.unanswered(true);
+                pace.unanswered(true);
             }
             let signal = Signal {
                 word: &word,
