@@ -123,7 +123,7 @@ impl Signal<'_> {
 
     /// Waits until the word is no longer `old` and returns its value; `check` is called
     /// before each sleep and returns how long the sleep may last at most, or why the wait
-    /// ends.
+    /// ends (unless the word changed meanwhile: a change before the end is returned).
     pub(super) fn wait_change<E>(
         &self,
         old: u32,
@@ -152,7 +152,15 @@ impl Signal<'_> {
             self.pace.unanswered((self.pace.cores_short)());
         }
         loop {
-            let slice = check()?;
+            let slice = match check() {
+                Ok(slice) => slice,
+                // The other side may have answered since the last look and then ended (a
+                // worker that refuses its set-up and exits): its answer wins.
+                Err(e) => {
+                    let value = self.word.load(Ordering::Acquire);
+                    return if value != old { Ok(value) } else { Err(e) };
+                }
+            };
             self.sleeping.store(1, Ordering::SeqCst);
             if self.word.load(Ordering::SeqCst) == old {
                 sleep(self.word, old, slice);
@@ -394,5 +402,22 @@ mod tests {
         assert_eq!(checks, 4);
         assert_eq!(sleeping.load(Ordering::SeqCst), 0);
         assert_eq!(signal.wait_change(2, || Err("unused")), Ok(3));
+    }
+
+    #[test]
+    fn an_answer_posted_just_before_the_end_wins_over_the_end() {
+        // The worker answers (its refusal of the set-up) and exits between the waiter's
+        // last look and its check, which then finds the worker ended.
+        let (word, sleeping, pace) = (AtomicU32::new(3), AtomicU32::new(0), Pace::default());
+        let signal = Signal {
+            word: &word,
+            sleeping: &sleeping,
+            pace: &pace,
+        };
+        let result = signal.wait_change(3, || {
+            word.store(4, Ordering::SeqCst);
+            Err("the worker ended")
+        });
+        assert_eq!(result, Ok(4));
     }
 }
