@@ -37,6 +37,28 @@ fn files(dir: &Path, out: &str, output: &Output) -> (String, String) {
     (read("sweep.csv"), read("sweep.json"))
 }
 
+/// The sweep of several Stub-arm tests: 2 trials of 10 ms steps, sets dq2_0 = 0, 0.5.
+const TWO_STUB_SETS: [&str; 8] = [
+    "--friction",
+    "normal",
+    "--step",
+    "0.01",
+    "--trials",
+    "2",
+    "--param",
+    "dq2_0=0,0.5",
+];
+
+/// The Stub arm (q'' = tau) compiled with `defines`, as `dir/Arm.fmu`.
+fn stub_arm(dir: &Path, defines: &[&str]) -> std::path::PathBuf {
+    stub_fmu_with(
+        dir,
+        "Arm.fmu",
+        &stub_arm_description(),
+        &compile_stub(defines),
+    )
+}
+
 /// Asserts that the sweep died by a SIGSEGV (its FMU's, in its own process).
 fn assert_killed_by_segv(output: &Output) {
     let stderr = String::from_utf8_lossy(&output.stderr);
@@ -162,8 +184,10 @@ fn a_set_whose_fmu_crashes_fails_alone() {
 #[test]
 fn a_set_whose_fmu_hangs_is_ended_by_the_call_timeout() {
     let dir = tempfile::tempdir().unwrap();
-    let library = compile_stub(&["-DSTUB_HANG_IN_DOSTEP=0.105", "-DSTUB_ONLY_IF_DQ2_0=0.5"]);
-    let fmu = stub_fmu_with(dir.path(), "Arm.fmu", &stub_arm_description(), &library);
+    let fmu = stub_arm(
+        dir.path(),
+        &["-DSTUB_HANG_IN_DOSTEP=0.105", "-DSTUB_ONLY_IF_DQ2_0=0.5"],
+    );
     let args = [
         "--friction",
         "normal",
@@ -267,18 +291,8 @@ fn a_set_whose_model_crashes_fails_alone() {
 fn an_isolated_sweep_loads_no_fmu_library_in_its_own_process() {
     // A library whose constructor segfaults: loading it anywhere kills that process.
     let dir = tempfile::tempdir().unwrap();
-    let library = compile_stub(&["-DSTUB_CONSTRUCTOR_CRASH"]);
-    let fmu = stub_fmu_with(dir.path(), "Arm.fmu", &stub_arm_description(), &library);
-    let args = [
-        "--friction",
-        "normal",
-        "--step",
-        "0.01",
-        "--trials",
-        "2",
-        "--param",
-        "dq2_0=0,0.5",
-    ];
+    let fmu = stub_arm(dir.path(), &["-DSTUB_CONSTRUCTOR_CRASH"]);
+    let args = TWO_STUB_SETS;
     assert_killed_by_segv(&sweep(&fmu, dir.path(), "in", &args));
     for entry in std::fs::read_dir(dir.path().join("tmp")).unwrap() {
         std::fs::remove_dir_all(entry.unwrap().path()).unwrap();
@@ -311,8 +325,10 @@ fn an_isolated_sweep_loads_no_fmu_library_in_its_own_process() {
 fn an_in_process_sweep_killed_by_its_fmu_keeps_the_completed_sets_as_partial() {
     // One worker: set 0 (dq2_0 = 0) completes, then set 1's plant segfaults in trial 1.
     let dir = tempfile::tempdir().unwrap();
-    let library = compile_stub(&["-DSTUB_CRASH_IN_DOSTEP=0.105", "-DSTUB_ONLY_IF_DQ2_0=0.5"]);
-    let fmu = stub_fmu_with(dir.path(), "Arm.fmu", &stub_arm_description(), &library);
+    let fmu = stub_arm(
+        dir.path(),
+        &["-DSTUB_CRASH_IN_DOSTEP=0.105", "-DSTUB_ONLY_IF_DQ2_0=0.5"],
+    );
     let args = ["--friction", "normal", "--step", "0.01", "--trials", "2"];
     // An earlier sweep's results in the directory: removed when the sets start to run.
     let out = dir.path().join("out");
@@ -348,18 +364,8 @@ fn a_set_whose_plant_fails_to_end_keeps_its_results() {
     // Every trial completes, then fmi2Terminate fails: the set is failed, naming it, with
     // its final error and reduction kept (they were blanked as for a set that stopped).
     let dir = tempfile::tempdir().unwrap();
-    let library = compile_stub(&["-DSTUB_TERMINATE_ERROR"]);
-    let fmu = stub_fmu_with(dir.path(), "Arm.fmu", &stub_arm_description(), &library);
-    let args = [
-        "--friction",
-        "normal",
-        "--step",
-        "0.01",
-        "--trials",
-        "2",
-        "--param",
-        "dq2_0=0,0.5",
-    ];
+    let fmu = stub_arm(dir.path(), &["-DSTUB_TERMINATE_ERROR"]);
+    let args = TWO_STUB_SETS;
     for (out, extra) in [("in", &[][..]), ("iso", &["--isolate"][..])] {
         let all: Vec<&str> = args.iter().chain(extra).copied().collect();
         let output = sweep(&fmu, dir.path(), out, &all);
