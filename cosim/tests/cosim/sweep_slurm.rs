@@ -476,11 +476,19 @@ fn slurm_task_cancelled_mid_run_and_resubmitted_alone_gives_the_same_table() {
         "the merge job needs every task to succeed"
     );
     assert!(!out.join("merged").exists());
+    // What the cancelled task completed is in sweep.csv.partial (no table the merge could
+    // take for the shard's): the header and a row per completed set of shard 2.
     assert_eq!(
         files_under(&shard),
-        Vec::<PathBuf>::new(),
-        "a cancelled task leaves no partial files"
+        [PathBuf::from("sweep.csv.partial")],
+        "a cancelled task leaves only the rows of the sets it completed"
     );
+    let partial = read(&shard.join("sweep.csv.partial"));
+    assert!(partial.starts_with("set,"), "{partial}");
+    for set in column(&partial, "set") {
+        let set: u64 = set.parse().unwrap();
+        assert_eq!(set % SHARDS, victim - 1, "{partial}");
+    }
     assert!(
         files_under(&tmp).is_empty(),
         "the cancelled cosim left its unpacked FMU: {:?}",
@@ -504,6 +512,10 @@ fn slurm_task_cancelled_mid_run_and_resubmitted_alone_gives_the_same_table() {
         "the other shards are not rerun"
     );
     assert_merged_equals_reference(&out, whole);
+    assert!(
+        !shard.join("sweep.csv.partial").exists(),
+        "the rerun task's complete table replaces the partial rows"
+    );
     assert!(files_under(&tmp).is_empty(), "{:?}", files_under(&tmp));
     std::fs::remove_dir_all(&dir).unwrap();
 }
