@@ -306,6 +306,16 @@ pub struct OpenOptions {
     pub quiet: bool,
 }
 
+impl OpenOptions {
+    /// The default options with `quiet` set: for a process whose findings another logs.
+    pub fn quiet() -> Self {
+        Self {
+            quiet: true,
+            ..Self::default()
+        }
+    }
+}
+
 /// Reads, version-checks and parses `modelDescription.xml` from the unpacked directory;
 /// returns the findings that do not refuse it (none when `strict`, which refuses any).
 fn read_description(

@@ -16,7 +16,7 @@ use anyhow::Context;
 use clap::{Args, Subcommand};
 use controller::Trajectory;
 use cosim::master::input::InputKind;
-use cosim::master::{arm_slave, run_records, EndingSlave, SimulationSpec};
+use cosim::master::{arm_slave, run_records, EndingSlave, Laws, SimulationSpec};
 use result_files::ColumnKind;
 use serde::{Deserialize, Serialize};
 use slave_host::isolate::{IsolatedSlave, Isolation, WorkerChannel};
@@ -70,14 +70,14 @@ pub enum WorkerCommand {
     Ilc(Box<IlcWorkerArgs>),
     /// One component of `cosim run ARGS --component INDEX`.
     Run(Box<super::isolate_run::RunWorkerArgs>),
-    /// One set's plant of `cosim sweep --isolate`.
-    SweepPlant(super::isolate_run::SweepPlantArgs),
+    /// One set's plant of `cosim sweep ARGS --isolate` (`--set INDEX`).
+    Sweep(Box<super::sweep::SweepSetArgs>),
 }
 
 /// `cosim __fmu-worker COMMAND ARGS`: sets the instance up as COMMAND does in process, greets
-/// the master and serves it until it closes the mailbox. A failed set-up is reported to the
-/// master, which reports it as its own error.
-pub fn worker(command: &WorkerCommand) -> anyhow::Result<()> {
+/// the master and serves it until it closes the mailbox (a sweep's law looked up in `laws`).
+/// A failed set-up is reported to the master, which reports it as its own error.
+pub fn worker(command: &WorkerCommand, laws: &Laws) -> anyhow::Result<()> {
     let channel = WorkerChannel::take_stdio().context("the FMU worker's shared memory")?;
     let served = match command {
         WorkerCommand::Simulate(args) => match simulate_worker(args) {
@@ -92,7 +92,7 @@ pub fn worker(command: &WorkerCommand) -> anyhow::Result<()> {
             Ok((mut slave, name)) => channel.serve(&mut slave, name),
             Err(e) => channel.refuse(&super::report(&e)),
         },
-        WorkerCommand::SweepPlant(args) => match super::isolate_run::sweep_plant_worker(args) {
+        WorkerCommand::Sweep(args) => match super::isolate_run::sweep_plant_worker(args, laws) {
             Ok(mut slave) => channel.serve(&mut slave, ()),
             Err(e) => channel.refuse(&super::report(&e)),
         },

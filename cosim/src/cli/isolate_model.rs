@@ -14,13 +14,12 @@
 use super::ilc::IlcArgs;
 use super::isolate::IlcWorkerArgs;
 use super::passed_input::PassedInput;
-use super::sweep::SweepArgs;
+use super::sweep::SweepSetArgs;
 use anyhow::Context;
-use clap::{Args, Subcommand};
+use clap::Subcommand;
 use controller::Sensitivity;
 use cosim::master::{Laws, Linearisation, Linearise, MasterError, SensitivityModel};
 use cosim::sweep::set_model;
-use fmi_import::{Fmu, OpenOptions};
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 use slave_host::isolate::{IsolatedService, Isolation, ServiceChannel};
@@ -43,17 +42,7 @@ pub enum ModelWorkerCommand {
     /// The model of `cosim ilc ARGS`'s law (with the `--trajectory` the master passed).
     Ilc(Box<IlcWorkerArgs>),
     /// The model of the law of one set of `cosim sweep ARGS --isolate`.
-    Sweep(Box<SweepModelArgs>),
-}
-
-/// `cosim __model-worker sweep ARGS --set INDEX`.
-#[derive(Debug, Args)]
-pub struct SweepModelArgs {
-    #[command(flatten)]
-    sweep: SweepArgs,
-    /// The set whose model this worker serves.
-    #[arg(long = "set", value_name = "INDEX")]
-    set: u64,
+    Sweep(Box<SweepSetArgs>),
 }
 
 /// What the model's worker tells the master.
@@ -95,10 +84,7 @@ pub(super) fn spawn_sweep_model(
     fmu: &Path,
     set: u64,
 ) -> anyhow::Result<IsolatedModel> {
-    let worker_args: Vec<OsString> = std::iter::once(OsString::from(MODEL_WORKER_COMMAND))
-        .chain(std::env::args_os().skip(1))
-        .chain(["--set".into(), set.to_string().into()])
-        .collect();
+    let worker_args = SweepSetArgs::worker_args(MODEL_WORKER_COMMAND, set);
     let (service, _): (_, ModelGreeting) =
         IsolatedService::spawn(isolation, &worker_args, fmu, SET_UP)?;
     Ok(IsolatedModel { service })
@@ -175,19 +161,10 @@ pub fn worker(command: &ModelWorkerCommand, laws: &Laws) -> anyhow::Result<()> {
     Ok(served?)
 }
 
-/// The model of set `--set` of the sweep: the sweep planned again from its arguments on
-/// the FMU this worker opens, and the set's model built as in process ([`set_model`]).
-fn sweep_set_model(args: &SweepModelArgs, laws: &Laws) -> anyhow::Result<SensitivityModel> {
-    let path = &args.sweep.fmu;
-    // The sweep's process logged the FMU's findings.
-    let quiet = OpenOptions {
-        quiet: true,
-        ..OpenOptions::default()
-    };
-    let fmu = Fmu::open_with(path, &quiet)
-        .with_context(|| format!("cannot open FMU {}", path.display()))?;
-    let plan = super::sweep::plan(&args.sweep, fmu.described(), laws)?;
-    let config = plan.set_config(args.set).map_err(anyhow::Error::msg)?;
+/// The model of set `--set` of the sweep: the set's experiment as the sweep's process planned
+/// it, and its model built as in process ([`set_model`]).
+fn sweep_set_model(args: &SweepSetArgs, laws: &Laws) -> anyhow::Result<SensitivityModel> {
+    let (fmu, config) = args.set(laws)?;
     Ok(set_model(&fmu, &config)?)
 }
 

@@ -10,17 +10,16 @@
 //!   [`ComponentSlave`] of that component alone; the master reads the model descriptions the
 //!   same way, logging their findings once, and loads no FMU library at all.
 //! - `cosim sweep --isolate`: each set's plant lives in a worker,
-//!   `cosim __fmu-worker sweep-plant --fmu F --name set<index> --friction M --step H
-//!   --restart R --param ...` (the set's plant parameters), which sets the instance up as
-//!   [`set_plant`] does in process.
+//!   `cosim __fmu-worker sweep ARGS --set INDEX`, which plans the sweep again from the same
+//!   arguments and sets the set's instance up as [`set_plant`] does in process.
 
 use super::isolate::{worker_args, IsolateArgs, WORKER_COMMAND};
 use super::passed_input::{receive, InputFdArg, PassedInput};
 use super::run::RunArgs;
+use super::sweep::SweepSetArgs;
 use anyhow::Context;
 use clap::Args;
-use controller::IlcSettings;
-use cosim::master::{ArmIlcConfig, EndingSlave, FmuSlave, Friction, Linearise, Restart};
+use cosim::master::{ArmIlcConfig, EndingSlave, FmuSlave, Laws, Linearise};
 use cosim::sweep::{set_name, set_plant, SetHost};
 use cosim::system::{ComponentSlave, RunOptions, SystemSetup, SystemSlave};
 use fmi_import::{inspect, Fmu, Inspection, OpenOptions};
@@ -28,7 +27,6 @@ use model_description::ModelDescription;
 use slave_host::isolate::{IsolatedSlave, Isolation};
 use ssp::Ssp;
 use std::collections::HashMap;
-use std::ffi::OsString;
 use std::path::{Path, PathBuf};
 
 /// `cosim __fmu-worker run ARGS --component INDEX`.
@@ -145,64 +143,25 @@ pub(super) fn component_worker(args: &RunWorkerArgs) -> anyhow::Result<(Componen
         )
     })?;
     // The master names the component and its FMU around what fails here.
-    let quiet = OpenOptions {
-        quiet: true,
-        ..OpenOptions::default()
-    };
+    let quiet = OpenOptions::quiet();
     let fmu = Fmu::open_with(&component.path, &quiet)?;
     let setup = plan(&ssp, &descriptions(&ssp, Some(&fmu), &quiet)?, &options)?;
     let slave = ComponentSlave::new(&setup.plan, c, &fmu, setup.spec.start, setup.spec.stop)?;
     Ok((slave, component.name.clone()))
 }
 
-/// `cosim __fmu-worker sweep-plant ...`: the plant of one set of `cosim sweep --isolate`.
-#[derive(Debug, Args)]
-pub struct SweepPlantArgs {
-    /// The plant FMU.
-    #[arg(long, value_name = "FMU")]
-    fmu: PathBuf,
-    /// The instance name (`set<index>`).
-    #[arg(long, value_name = "NAME")]
-    name: String,
-    /// The friction model.
-    #[arg(long, value_name = "MODEL", value_parser = |s: &str| s.parse::<Friction>())]
-    friction: Friction,
-    /// The communication step.
-    #[arg(long, value_name = "H")]
-    step: f64,
-    /// How each trial returns to the initial state.
-    #[arg(long, value_name = "METHOD", value_parser = |s: &str| s.parse::<Restart>())]
-    restart: Restart,
-    /// The set's plant parameters (repeatable).
-    #[arg(long = "param", value_name = "NAME=VALUE")]
-    params: Vec<String>,
-}
-
-/// The worker's slave of `cosim sweep --isolate`: the set's plant as [`set_plant`] sets it up
-/// in process.
-pub(super) fn sweep_plant_worker(args: &SweepPlantArgs) -> anyhow::Result<FmuSlave> {
-    // The sweep's process logged the FMU's findings.
-    let quiet = OpenOptions {
-        quiet: true,
-        ..OpenOptions::default()
-    };
-    let fmu = Fmu::open_with(&args.fmu, &quiet)
-        .with_context(|| format!("cannot open FMU {}", args.fmu.display()))?;
-    let config = ArmIlcConfig {
-        friction: args.friction.clone(),
-        parameters: args.params.clone(),
-        // The plant takes none of the controller's settings.
-        settings: IlcSettings::paper(),
-        step: args.step,
-        restart: args.restart,
-    };
-    Ok(set_plant(&fmu, &args.name, &config)?)
+/// The worker's slave of `cosim __fmu-worker sweep ARGS --set INDEX`: the set's plant as
+/// [`set_plant`] sets it up in process, the sweep's law looked up in `laws` when the sweep is
+/// planned again.
+pub(super) fn sweep_plant_worker(args: &SweepSetArgs, laws: &Laws) -> anyhow::Result<FmuSlave> {
+    let (fmu, config) = args.set(laws)?;
+    Ok(set_plant(&fmu, &set_name(args.index()), &config)?)
 }
 
 /// The [`SetHost`] of `cosim sweep --isolate`: each set's plant in a worker of its own
-/// (`cosim __fmu-worker sweep-plant`, given the set's instance name, friction model, step,
-/// restart and plant parameters), and the model of a model-based law in another
-/// (`cosim __model-worker sweep ARGS --set INDEX`, [`super::isolate_model`]).
+/// (`cosim __fmu-worker sweep ARGS --set INDEX`), and the model of a model-based law in
+/// another (`cosim __model-worker sweep ARGS --set INDEX`, [`super::isolate_model`]); both
+/// plan the sweep again from its arguments and take the set's experiment from the plan.
 pub(super) struct IsolatedSets {
     isolation: Isolation,
     fmu: PathBuf,
@@ -219,23 +178,8 @@ impl IsolatedSets {
 }
 
 impl SetHost for IsolatedSets {
-    fn plant(&self, index: u64, config: &ArmIlcConfig) -> anyhow::Result<Box<dyn EndingSlave>> {
-        let mut args: Vec<OsString> = [WORKER_COMMAND, "sweep-plant", "--fmu"]
-            .into_iter()
-            .map(OsString::from)
-            .collect();
-        args.push(self.fmu.clone().into());
-        for (option, value) in [
-            ("--name", set_name(index)),
-            ("--friction", config.friction.name()),
-            ("--step", format!("{:?}", config.step)),
-            ("--restart", config.restart.name().to_owned()),
-        ] {
-            args.extend([option.into(), value.into()]);
-        }
-        for parameter in &config.parameters {
-            args.extend([OsString::from("--param"), parameter.into()]);
-        }
+    fn plant(&self, index: u64, _config: &ArmIlcConfig) -> anyhow::Result<Box<dyn EndingSlave>> {
+        let args = SweepSetArgs::worker_args(WORKER_COMMAND, index);
         let (slave, ()): (IsolatedSlave, ()) =
             IsolatedSlave::spawn(&self.isolation, &args, &self.fmu)?;
         Ok(Box::new(slave))

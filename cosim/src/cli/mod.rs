@@ -89,7 +89,7 @@ pub fn run(cli: Cli, laws: &Laws) -> anyhow::Result<Outcome> {
         Command::Sweep(args) => sweep::run(&args, laws).map(|()| Outcome::Done),
         Command::SweepMerge(args) => sweep::merge(&args).map(|()| Outcome::Done),
         Command::Run(args) => run::run(&args).map(|()| Outcome::Done),
-        Command::FmuWorker(args) => isolate::worker(&args).map(|()| Outcome::Done),
+        Command::FmuWorker(args) => isolate::worker(&args, laws).map(|()| Outcome::Done),
         Command::ModelWorker(args) => isolate_model::worker(&args, laws).map(|()| Outcome::Done),
     }
 }

@@ -5,7 +5,7 @@
 use super::values::{at_least_one, law_param, positive};
 use anyhow::Context;
 use clap::Args;
-use cosim::master::{Friction, Laws};
+use cosim::master::{ArmIlcConfig, Friction, Laws};
 use cosim::sweep::{run_sweep_on, worker_count, InProcess, SweepPlan, SweepRun};
 use fmi_import::{inspect, Described, Fmu, Inspection, OpenOptions};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -13,6 +13,7 @@ use param_sweep::{
     merge_shards, start_results, write_results, Design, Manifest, ParamSpec, SetOutcome, Shard,
     SweepRow, SweepSummary,
 };
+use std::ffi::OsString;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::sync::{Mutex, PoisonError};
@@ -80,6 +81,46 @@ pub struct SweepArgs {
     out: PathBuf,
     #[command(flatten)]
     isolation: super::isolate::IsolateArgs,
+}
+
+/// `cosim __fmu-worker sweep ARGS --set INDEX` and `cosim __model-worker sweep ARGS --set
+/// INDEX`: the sweep's own arguments, planned again in the worker, and the set whose plant
+/// or model it hosts.
+#[derive(Debug, Args)]
+pub struct SweepSetArgs {
+    #[command(flatten)]
+    sweep: SweepArgs,
+    /// The set (0-based index).
+    #[arg(long = "set", value_name = "INDEX")]
+    set: u64,
+}
+
+impl SweepSetArgs {
+    /// The worker's arguments for set `index` of this process's `cosim sweep`: `command`
+    /// (the worker subcommand), this process's arguments (`sweep` first) and `--set INDEX`.
+    pub(super) fn worker_args(command: &str, index: u64) -> Vec<OsString> {
+        std::iter::once(OsString::from(command))
+            .chain(std::env::args_os().skip(1))
+            .chain(["--set".into(), index.to_string().into()])
+            .collect()
+    }
+
+    /// The plant FMU, opened quietly (the sweep's process logged its findings), and the
+    /// experiment of the set: the sweep planned again on it, its law looked up in `laws`,
+    /// as the sweep's process planned it.
+    pub(super) fn set(&self, laws: &Laws) -> anyhow::Result<(Fmu, ArmIlcConfig)> {
+        let path = &self.sweep.fmu;
+        let fmu = Fmu::open_with(path, &OpenOptions::quiet())
+            .with_context(|| format!("cannot open FMU {}", path.display()))?;
+        let plan = plan(&self.sweep, fmu.described(), laws)?;
+        let config = plan.set_config(self.set).map_err(anyhow::Error::msg)?;
+        Ok((fmu, config))
+    }
+
+    /// The set's index.
+    pub(super) fn index(&self) -> u64 {
+        self.set
+    }
 }
 
 /// Arguments of `cosim sweep-merge`.

@@ -1,5 +1,5 @@
 //! `cosim sweep --isolate`: each parameter set's plant runs in a child process
-//! (`cosim __fmu-worker sweep-plant`). The sweep's files equal the in-process sweep's byte
+//! (`cosim __fmu-worker sweep ARGS --set INDEX`). The sweep's files equal the in-process sweep's byte
 //! for byte, a set the plant refuses included; a set whose FMU crashes fails that set alone,
 //! with the function and the signal in sweep.csv, while the others complete as in process.
 
